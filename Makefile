@@ -1,0 +1,34 @@
+# lipkit top-level Makefile.
+#
+#   make deps     install the Debian packages lipkit needs (utils/install_deps.sh)
+#   make -j2      build every library into build/ and every program into bin/
+#   make test     build and run all unit tests and golden tests
+#   make bench    run the benchmarks under tests/bench/
+#   make clean    remove build/ and bin/
+#
+# The build is non-recursive: each src/<dir>/module.mk names its direct
+# library dependencies (the library graph, written down only there) and the
+# shared rules in src/rules.mk do the rest.
+
+.PHONY: all test unittest goldentest bench deps clean check-warnings
+.DEFAULT_GOAL := all
+
+include src/rules.mk
+
+deps:
+	bash utils/install_deps.sh
+
+test: all $(ALL_TESTS)
+	@bash tests/run_all.sh
+
+unittest: $(ALL_TESTS)
+	@bash tests/run_unit.sh
+
+goldentest: all
+	@bash tests/run_golden.sh
+
+bench: all
+	@bash tests/bench/run_bench.sh
+
+clean:
+	rm -rf build bin

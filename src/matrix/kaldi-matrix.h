@@ -1,0 +1,59 @@
+// matrix/kaldi-matrix.h -- Kaldi's binary and text encodings of matrices and
+// vectors, and their table holders.
+//
+// Binary: token "FM "/"DM " (float/double), int32 rows, int32 cols (each with
+// a size byte), then the data row by row; vectors "FV "/"DV ", int32 dim,
+// data.  Text: " [\n  1 2 \n  3 4 ]\n" and " [ 1 2 3 ]\n".  Reading accepts
+// either precision in binary, and Kaldi's compressed forms CM, CM2 and CM3.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_MATRIX_KALDI_MATRIX_H_
+#define LIPKIT_MATRIX_KALDI_MATRIX_H_
+
+#include <istream>
+#include <ostream>
+#include <string>
+
+#include "matrix/matrix-common.h"
+#include "util/kaldi-holder.h"
+
+namespace lipkit {
+
+template <typename Real>
+void WriteKaldiMatrix(std::ostream &os, bool binary, const Matrix<Real> &m);
+/// Reads any Kaldi matrix encoding (FM, DM, CM, CM2, CM3, text).
+template <typename Real>
+void ReadKaldiMatrix(std::istream &is, bool binary, Matrix<Real> *m);
+
+template <typename Real>
+void WriteKaldiVector(std::ostream &os, bool binary, const Vector<Real> &v);
+template <typename Real>
+void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v);
+
+/// Parses "[r1:r2]" or "[r1:r2,c1:c2]" (inclusive, either part may be
+/// empty to mean all, e.g. "[:,2:5]") against a matrix of the given size.
+/// Throws with a clear message when it does not fit.
+void ParseMatrixRange(const std::string &range, int32 num_rows,
+                      int32 num_cols, int32 *row_offset, int32 *row_count,
+                      int32 *col_offset, int32 *col_count);
+
+template <typename Real>
+class MatrixHolder : public HolderBase<Matrix<Real>> {
+ public:
+  typedef Matrix<Real> T;
+  static void Write(std::ostream &os, bool binary, const T &t);
+  void Read(std::istream &is);
+  static bool ExtractRange(const T &in, const std::string &range, T *out);
+};
+
+template <typename Real>
+class VectorHolder : public HolderBase<Vector<Real>> {
+ public:
+  typedef Vector<Real> T;
+  static void Write(std::ostream &os, bool binary, const T &t);
+  void Read(std::istream &is);
+};
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_MATRIX_KALDI_MATRIX_H_

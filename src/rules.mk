@@ -1,0 +1,79 @@
+# src/rules.mk -- shared build rules, included by the top-level Makefile.
+#
+# A library directory src/<lib>/ has a module.mk that sets
+#   LIB_DEPS_<lib> := <libs it uses directly>
+#   LIB_EXT_<lib>  := <external -l flags it needs>
+# Every *.cc in it except *-test.cc goes into build/lib/lib<lib>.a;
+# every *-test.cc is a GoogleTest program linked against the library.
+#
+# A program directory src/<name>bin/ has a module.mk that sets
+#   BIN_LIBS_<name>bin := <libs its programs use directly>
+# and every *.cc in it becomes bin/<name>.
+
+CXX ?= g++
+OPT ?= -O2 -march=native
+CXXFLAGS ?=
+CPPFLAGS += -Isrc -isystem /usr/include/eigen3 -DEIGEN_NO_DEBUG
+LIPKIT_CXXFLAGS := -std=c++17 $(OPT) -Wall -Wextra -MMD -MP -pthread $(CXXFLAGS)
+LDLIBS_COMMON := -pthread
+GTEST_LIBS := -lgtest -lgtest_main -pthread
+
+MODULES := $(sort $(wildcard src/*/module.mk))
+include $(MODULES)
+
+ALL_DIRS := $(patsubst src/%/module.mk,%,$(MODULES))
+BIN_DIRS := $(filter %bin,$(ALL_DIRS))
+LIB_DIRS := $(filter-out %bin,$(ALL_DIRS))
+
+# Transitive closure of library dependencies.
+lib_closure = $(sort $(1) $(foreach d,$(1),$(call lib_closure,$(LIB_DEPS_$(d)))))
+lib_files = $(patsubst %,build/lib/lib%.a,$(1))
+lib_ext = $(sort $(foreach d,$(1),$(LIB_EXT_$(d))))
+link_libs = -Wl,--start-group $(call lib_files,$(1)) -Wl,--end-group $(call lib_ext,$(1))
+
+ALL_LIBS :=
+ALL_TESTS :=
+ALL_BINS :=
+
+build/obj/%.o: src/%.cc
+	@mkdir -p $(dir $@)
+	$(CXX) $(CPPFLAGS) $(LIPKIT_CXXFLAGS) -c $< -o $@
+
+define lib_template
+$(1)_SRCS := $$(filter-out %-test.cc,$$(wildcard src/$(1)/*.cc))
+$(1)_OBJS := $$(patsubst src/%.cc,build/obj/%.o,$$($(1)_SRCS))
+$(1)_TESTSRCS := $$(wildcard src/$(1)/*-test.cc)
+$(1)_CLOSURE := $$(call lib_closure,$(1))
+build/lib/lib$(1).a: $$($(1)_OBJS)
+	@mkdir -p build/lib
+	rm -f $$@ && ar rcs $$@ $$^
+ALL_LIBS += build/lib/lib$(1).a
+$$(foreach t,$$($(1)_TESTSRCS),$$(eval $$(call test_template,$(1),$$(basename $$(notdir $$(t))))))
+endef
+
+define test_template
+build/test/$(1)/$(2): build/obj/$(1)/$(2).o $$(call lib_files,$$($(1)_CLOSURE))
+	@mkdir -p $$(dir $$@)
+	$(CXX) $(LIPKIT_CXXFLAGS) $$< -o $$@ $$(call link_libs,$$($(1)_CLOSURE)) $(GTEST_LIBS) $(LDLIBS_COMMON)
+ALL_TESTS += build/test/$(1)/$(2)
+endef
+
+define bin_template
+$(1)_SRCS := $$(wildcard src/$(1)/*.cc)
+$(1)_CLOSURE := $$(call lib_closure,$$(BIN_LIBS_$(1)))
+$$(foreach s,$$($(1)_SRCS),$$(eval $$(call prog_template,$(1),$$(basename $$(notdir $$(s))))))
+endef
+
+define prog_template
+bin/$(2): build/obj/$(1)/$(2).o $$(call lib_files,$$($(1)_CLOSURE))
+	@mkdir -p bin
+	$(CXX) $(LIPKIT_CXXFLAGS) $$< -o $$@ $$(call link_libs,$$($(1)_CLOSURE)) $(LDLIBS_COMMON)
+ALL_BINS += bin/$(2)
+endef
+
+$(foreach d,$(LIB_DIRS),$(eval $(call lib_template,$(d))))
+$(foreach d,$(BIN_DIRS),$(eval $(call bin_template,$(d))))
+
+all: $(ALL_LIBS) $(ALL_BINS) $(ALL_TESTS)
+
+-include $(shell find build/obj -name '*.d' 2>/dev/null)

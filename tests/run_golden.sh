@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Runs golden-file test cases (see tests/README.md).
+#   tests/run_golden.sh                 run every case under tests/
+#   tests/run_golden.sh DIR...          run the given case directories
+#   tests/run_golden.sh --regen DIR...  rewrite expected/ from the outputs
+# Prints "golden: N passed, N failed" and exits non-zero on any failure.
+set -u
+root=$(cd "$(dirname "$0")/.." && pwd)
+regen=false
+if [ "${1:-}" = "--regen" ]; then regen=true; shift; fi
+cases=()
+if [ $# -gt 0 ]; then
+  for d in "$@"; do cases+=("$(cd "$d" && pwd)"); done
+else
+  while IFS= read -r f; do cases+=("$(dirname "$f")"); done < \
+    <(find "$root/tests" -path "$root/tests/bench" -prune -o -path "$root/tests/data" -prune -o -name cmd -type f -print | sort)
+fi
+pass=0; fail=0; failed=()
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/lipkit-golden.XXXXXX")
+trap 'rm -rf "$scratch"' EXIT
+for c in "${cases[@]}"; do
+  name=${c#$root/tests/}
+  out="$scratch/$(echo "$name" | tr / _)"
+  mkdir -p "$out"
+  want_rc=0; [ -f "$c/rc" ] && want_rc=$(tr -d ' \n' < "$c/rc")
+  ( cd "$c" && export OUT="$out" DATA="$root/tests/data" CASE="$c" \
+      PATH="$root/bin:$root/utils:$PATH" LC_ALL=C OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 && \
+      bash -c "set -eo pipefail; source ./cmd" >"$out/stdout" 2>"$out/stderr" </dev/null )
+  rc=$?
+  msg=""
+  if [ "$rc" != "$want_rc" ]; then
+    msg="exit status $rc, expected $want_rc"
+  fi
+  if $regen && [ -z "$msg" ] && [ -d "$c/expected" ]; then
+    for f in "$c"/expected/*; do cp "$out/$(basename "$f")" "$f"; done
+    echo "regenerated $name"
+  fi
+  if [ -z "$msg" ] && [ ! -d "$c/expected" ] && [ ! -f "$c/stderr" ] && [ ! -f "$c/check" ]; then
+    msg="case checks nothing (needs expected/, stderr or check)"
+  fi
+  if [ -z "$msg" ] && [ -d "$c/expected" ]; then
+    for f in "$c"/expected/*; do
+      b=$(basename "$f")
+      if [ ! -f "$out/$b" ]; then msg="missing output $b"; break; fi
+      if ! cmp -s "$f" "$out/$b"; then
+        msg="output $b differs from expected/$b:
+$(diff <(head -c 20000 "$f" | cat -v) <(head -c 20000 "$out/$b" | cat -v) | head -20)"
+        break
+      fi
+    done
+  fi
+  if [ -z "$msg" ] && [ -f "$c/stderr" ]; then
+    while IFS= read -r pat; do
+      [ -z "$pat" ] && continue
+      if ! grep -Eq -- "$pat" "$out/stderr"; then msg="stderr does not match /$pat/"; break; fi
+    done < "$c/stderr"
+  fi
+  if [ -z "$msg" ] && [ -f "$c/check" ]; then
+    if ! ( cd "$c" && export OUT="$out" DATA="$root/tests/data" CASE="$c" \
+        PATH="$root/bin:$root/utils:$PATH" LC_ALL=C && bash -c "set -eo pipefail; source ./check" ) \
+        >"$out/check.log" 2>&1; then
+      msg="check failed: $(tail -5 "$out/check.log")"
+    fi
+  fi
+  if [ -z "$msg" ]; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1)); failed+=("$name")
+    echo "FAIL golden $name: $msg"
+    echo "  stderr: $(tail -3 "$out/stderr" | cut -c1-300)"
+  fi
+done
+echo "golden: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
