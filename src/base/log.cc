@@ -62,7 +62,7 @@ void LogWriter::operator=(const LogMessage &msg) {
 }
 
 void ErrorThrower::operator=(const LogMessage &msg) {
-  throw Error(msg.Format());
+  throw Error(msg.Format(), msg.Text());
 }
 
 }  // namespace internal

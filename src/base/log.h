@@ -17,7 +17,15 @@ extern const char *kVersion;
 /// "ERROR (prog[ver]:Func():file.cc:12) message", ready to print.
 class Error : public std::runtime_error {
  public:
-  explicit Error(const std::string &what) : std::runtime_error(what) {}
+  explicit Error(const std::string &what) : std::runtime_error(what), message_(what) {}
+  Error(const std::string &what, const std::string &message)
+      : std::runtime_error(what), message_(message) {}
+  /// The message alone, without the "ERROR (prog...)" prefix, for errors
+  /// that are caught and re-raised with more context.
+  const std::string &message() const { return message_; }
+
+ private:
+  std::string message_;
 };
 
 /// Program name shown in log lines; set from argv[0] by ParseOptions.
@@ -44,6 +52,8 @@ class LogMessage {
   }
   /// Formats "LOG (prog[ver]:Func():file:line) msg".
   std::string Format() const;
+  /// The message text alone.
+  std::string Text() const { return ss_.str(); }
   int level() const { return level_; }
 
  private:

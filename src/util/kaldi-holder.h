@@ -44,6 +44,7 @@ class HolderBase {
   static bool ExtractRange(const T &, const std::string &range, T *) {
     LK_ERR << "Range specifier " << range
            << " is only allowed for matrices";
+    return false;
   }
 
  protected:

@@ -86,6 +86,12 @@ OutputType ClassifyWxfilename(const std::string &f) {
   return OutputType::kFile;
 }
 
+bool SplitOffsetFilename(const std::string &rxfilename, std::string *file,
+                         int64 *offset) {
+  if (ClassifyRxfilename(rxfilename) != InputType::kOffsetFile) return false;
+  return SplitOffset(rxfilename, file, offset);
+}
+
 std::string PrintableRxfilename(const std::string &f) {
   if (f.empty() || f == "-") return "standard input";
   return f;
@@ -359,7 +365,7 @@ bool Input::Open(const std::string &rxfilename, bool *binary) {
       InitKaldiInputStream(*is_, binary);
     } catch (const Error &e) {
       LK_WARN << "Reading " << PrintableRxfilename(rxfilename) << ": "
-              << e.what();
+              << e.message();
       Close();
       return false;
     }

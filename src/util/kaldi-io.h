@@ -37,6 +37,9 @@ enum class OutputType { kNone, kFile, kStandard, kPipe };
 InputType ClassifyRxfilename(const std::string &rxfilename);
 /// Classifies a wxfilename; kNone if it is malformed (e.g. "cmd |").
 OutputType ClassifyWxfilename(const std::string &wxfilename);
+/// Splits "file:1234" into "file" and 1234; false if there is no offset.
+bool SplitOffsetFilename(const std::string &rxfilename, std::string *file,
+                         int64 *offset);
 /// Human-readable form for messages ("standard input" for "-").
 std::string PrintableRxfilename(const std::string &rxfilename);
 std::string PrintableWxfilename(const std::string &wxfilename);

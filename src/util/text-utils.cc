@@ -88,6 +88,7 @@ template bool ConvertStringToInteger(const std::string &, int64 *);
 template bool ConvertStringToInteger(const std::string &, uint64 *);
 template bool ConvertStringToInteger(const std::string &, int16 *);
 template bool ConvertStringToInteger(const std::string &, uint8 *);
+template bool ConvertStringToInteger(const std::string &, uint16 *);
 template bool ConvertStringToReal(const std::string &, float *);
 template bool ConvertStringToReal(const std::string &, double *);
 
