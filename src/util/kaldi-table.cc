@@ -203,6 +203,11 @@ bool ReadArchiveKey(Input *input, std::string *key) {
   // Kaldi writes one space after the key; accept a tab (consumed) and a
   // newline (left for the object, e.g. an empty text vector).
   if (c == ' ' || c == '\t') sb->sbumpc();
+  // Every object has at least one byte (a text object ends with a newline).
+  if (sb->sgetc() == std::char_traits<char>::eof())
+    LK_ERR << "Truncated archive " << PrintableRxfilename(input->filename())
+           << ": end of file after key '" << *key << "' at byte offset "
+           << start << ", before its object";
   return true;
 }
 

@@ -1,0 +1,65 @@
+// util/text-utils-test.cc
+#include "util/text-utils.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace lipkit {
+namespace {
+
+TEST(TextUtils, ConvertIntegerRejectsJunkAndOverflow) {
+  int32 i;
+  EXPECT_TRUE(ConvertStringToInteger(" -12 ", &i));
+  EXPECT_EQ(i, -12);
+  EXPECT_TRUE(ConvertStringToInteger("2147483647", &i));
+  EXPECT_EQ(i, std::numeric_limits<int32>::max());
+  EXPECT_FALSE(ConvertStringToInteger("2147483648", &i));
+  EXPECT_FALSE(ConvertStringToInteger("12a", &i));
+  EXPECT_FALSE(ConvertStringToInteger("", &i));
+  EXPECT_FALSE(ConvertStringToInteger("1.5", &i));
+  uint32 u;
+  EXPECT_FALSE(ConvertStringToInteger("-1", &u));
+}
+
+TEST(TextUtils, ConvertRealHandlesSpecialValues) {
+  float f;
+  EXPECT_TRUE(ConvertStringToReal("1e-3", &f));
+  EXPECT_FLOAT_EQ(f, 1e-3f);
+  EXPECT_TRUE(ConvertStringToReal("-inf", &f));
+  EXPECT_TRUE(std::isinf(f) && f < 0);
+  EXPECT_TRUE(ConvertStringToReal("nan", &f));
+  EXPECT_TRUE(std::isnan(f));
+  EXPECT_FALSE(ConvertStringToReal("1.0x", &f));
+  EXPECT_FALSE(ConvertStringToReal("", &f));
+  double d;
+  EXPECT_FALSE(ConvertStringToReal("1e999", &d));
+}
+
+TEST(TextUtils, SplitAndTrim) {
+  std::vector<std::string> v;
+  SplitStringToVector("a,,b", ",", false, &v);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[1], "");
+  SplitStringToVector("  a  b ", " ", true, &v);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[1], "b");
+  std::string s = " \t x y \n";
+  Trim(&s);
+  EXPECT_EQ(s, "x y");
+  std::string first, rest;
+  SplitFirstToken("utt1  sox a.wav -t wav - |  ", &first, &rest);
+  EXPECT_EQ(first, "utt1");
+  EXPECT_EQ(rest, "sox a.wav -t wav - |");
+}
+
+TEST(TextUtils, IsToken) {
+  EXPECT_TRUE(IsToken("utt_1-a"));
+  EXPECT_FALSE(IsToken(""));
+  EXPECT_FALSE(IsToken("a b"));
+  EXPECT_FALSE(IsToken(std::string("a\0b", 3)));
+}
+
+}  // namespace
+}  // namespace lipkit
