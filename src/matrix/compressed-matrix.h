@@ -31,10 +31,23 @@ enum CompressionMethod {
   kOneByteZeroOne = 7    // CM3, range [0, 1]
 };
 
+/// Converts a --compression-method value (1..7); throws on anything else.
+CompressionMethod CompressionMethodFromInt(int32 method);
+
+/// Lossy compressed matrix; the stored bytes are Kaldi's, so Write() after
+/// Read() reproduces the input exactly.
 class CompressedMatrix {
  public:
   CompressedMatrix() {}
+  /// Same as CopyFromMat(m, method).
+  template <typename Real>
+  explicit CompressedMatrix(const Matrix<Real> &m,
+                            CompressionMethod method = kAutomaticMethod) {
+    CopyFromMat(m, method);
+  }
   /// Compresses m exactly as Kaldi's CompressedMatrix::CopyFromMat does.
+  /// A matrix with no rows (or no columns) becomes the empty matrix.
+  /// Throws if m holds NaN or infinite values (they cannot be compressed).
   template <typename Real>
   void CopyFromMat(const Matrix<Real> &m,
                    CompressionMethod method = kAutomaticMethod);
@@ -49,6 +62,13 @@ class CompressedMatrix {
   /// Reads a compressed matrix whose token has not been consumed yet.  In
   /// text mode reads a plain text matrix and compresses it.
   void Read(std::istream &is, bool binary);
+  /// Binary only: reads the data that follows the token `token` ("CM",
+  /// "CM2" or "CM3"), which the caller has already consumed (used by
+  /// ReadKaldiMatrix, which dispatches on the token).
+  void ReadAfterToken(std::istream &is, const std::string &token);
+  /// "CM", "CM2", "CM3", or "" for an empty matrix.
+  const std::string &Format() const { return format_; }
+  bool Empty() const { return data_.empty(); }
   /// Byte size of the data (for tests and benchmarks).
   size_t DataSize() const { return data_.size(); }
 
