@@ -22,7 +22,8 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: compare-feats [options] <reference-rspecifier> "
         "<test-rspecifier>\n"
-        "e.g.: compare-feats --tolerance=1e-4 ark:fbank40.ark ark:fbank40.ark\n";
+        "e.g.: compare-feats --tolerance=0.01 --tolerance-type=norm "
+        "ark:fbank40_hamming_10ms.ark ark:formats/compressed_fbank40.ark\n";
     ParseOptions po(usage);
     double tolerance = 1e-4;
     std::string tolerance_type = "abs";

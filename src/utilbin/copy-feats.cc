@@ -16,7 +16,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: copy-feats [options] <feature-rspecifier> <feature-wspecifier>\n"
         " or:   copy-feats [options] <feats-rxfilename> <feats-wxfilename>\n"
-        "e.g.: copy-feats --compress=true ark:fbank40.ark ark,t:-\n";
+        "e.g.: copy-feats --compress=true ark:fbank40_hamming_10ms.ark ark,t:-\n";
     ParseOptions po(usage);
     bool binary = true, compress = false;
     int32 compression_method = 1;

@@ -17,7 +17,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: feat-to-dim [options] <feat-rspecifier> (<dim-wxfilename>|"
         "<dim-wspecifier>)\n"
-        "e.g.: feat-to-dim ark:fbank40.ark -\n";
+        "e.g.: feat-to-dim ark:fbank40_hamming_10ms.ark -\n";
     ParseOptions po(usage);
     po.Read(argc, argv);
     if (po.NumArgs() != 2) {

@@ -15,7 +15,7 @@ int main(int argc, char *argv[]) {
         "total number of frames if no output is given.\n"
         "\n"
         "Usage: feat-to-len [options] <feat-rspecifier> [<len-wspecifier>]\n"
-        "e.g.: feat-to-len ark:fbank40.ark ark,t:-\n";
+        "e.g.: feat-to-len ark:fbank40_hamming_10ms.ark ark,t:-\n";
     ParseOptions po(usage);
     po.Read(argc, argv);
     if (po.NumArgs() != 1 && po.NumArgs() != 2) {
