@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -72,6 +73,9 @@ void CheckAllTruncations(const std::string &bytes) {
     std::string prefix = bytes.substr(0, len);
     try {
       auto part = ParseArchive<Holder>(prefix);
+      bool binary = bytes.find(std::string("\0B", 2)) != std::string::npos;
+      // Text may lack only its final newline.
+      if (!binary && prefix + "\n" == bytes) continue;
       ASSERT_LT(part.size(), full.size()) << "prefix length " << len;
       for (size_t i = 0; i < part.size(); ++i) {
         EXPECT_EQ(part[i].first, full[i].first);
@@ -79,7 +83,6 @@ void CheckAllTruncations(const std::string &bytes) {
       }
       // A clean cut means the written prefix reproduces these bytes (text
       // may lack only the final newline).
-      bool binary = bytes.find(std::string("\0B", 2)) != std::string::npos;
       std::string again = WriteArchive<Holder>(part, binary);
       bool clean = again == prefix || (!binary && again == prefix + "\n");
       EXPECT_TRUE(clean) << "accepted a cut inside an entry at " << len;
@@ -217,9 +220,11 @@ void RoundTrip() {
         EXPECT_TRUE(h.Value() == m);
       } else if (m.size() > 0) {
         // 7 significant digits in text: relative error below 1e-6.
-        double err = ((h.Value() - m).cwiseAbs().array() /
-                      (m.cwiseAbs().array() + Real(1e-30)))
-                         .maxCoeff();
+        double err = 0;
+        for (Eigen::Index i = 0; i < m.size(); ++i)
+          err = std::max(err, std::abs(static_cast<double>(h.Value().data()[i]) -
+                                       m.data()[i]) /
+                                  std::abs(static_cast<double>(m.data()[i])));
         EXPECT_LT(err, 1e-6);
       }
       EXPECT_EQ(ss.peek(), EOF);
@@ -292,7 +297,7 @@ TEST(KaldiMatrix, BinaryErrors) {
   EXPECT_NE(e.find("impossible dimensions -3 x 40"), std::string::npos) << e;
   e = ErrorOf("FM " + Int32(1 << 20) + Int32(1 << 20), true);
   EXPECT_NE(e.find("impossible dimensions"), std::string::npos) << e;
-  std::string data(40 * 4 * 17 + 8, 'a');
+  std::string data(4 * 4 * 17 + 8, 'a');  // 17 rows and a half
   e = ErrorOf("FM " + Int32(40) + Int32(4) + data, true);
   EXPECT_NE(e.find("truncated: expected 40x4 floats, got end of file after "
                    "row 17"),
@@ -305,9 +310,13 @@ TEST(KaldiMatrix, BinaryErrors) {
 }
 
 TEST(KaldiMatrix, EveryTruncationThrows) {
-  for (const char *f : {"float_matrix.ark", "double_matrix.ark",
-                        "empty_matrix.ark", "float_matrix.txt",
-                        "double_matrix.txt"}) {
+  for (const char *f : {"double_matrix.ark", "double_matrix.txt"}) {
+    SCOPED_TRACE(f);
+    CheckAllTruncations<MatrixHolder<double>>(
+        ReadFile(std::string(kFormats) + f));
+  }
+  for (const char *f : {"float_matrix.ark", "empty_matrix.ark",
+                        "float_matrix.txt", "float_matrix_single.txt"}) {
     SCOPED_TRACE(f);
     CheckAllTruncations<MatrixHolder<float>>(
         ReadFile(std::string(kFormats) + f));
@@ -329,10 +338,10 @@ TEST(MatrixRange, ParsesKaldiRanges) {
   EXPECT_EQ(ro, 0); EXPECT_EQ(rc, 5); EXPECT_EQ(co, 2); EXPECT_EQ(cc, 2);
   ParseMatrixRange("[3:,:1]", 5, 4, &ro, &rc, &co, &cc);
   EXPECT_EQ(ro, 3); EXPECT_EQ(rc, 2); EXPECT_EQ(co, 0); EXPECT_EQ(cc, 2);
-  // Kaldi tolerates rows up to 2 past the end (segment rounding), clipped.
+  // Kaldi tolerates a last row up to rows + 2 (segment rounding), clipped.
   ParseMatrixRange("[2:6]", 5, 4, &ro, &rc, &co, &cc);
   EXPECT_EQ(ro, 2); EXPECT_EQ(rc, 3);
-  for (const char *bad : {"[0:7]", "[3:2]", "[-1:2]", "[0:1,0:4]", "[x:2]",
+  for (const char *bad : {"[0:8]", "[3:2]", "[-1:2]", "[0:1,0:4]", "[x:2]",
                           "[]", "[1:2,]", "[1:2,3:4,5:6]", "[5:5]", "[1]"}) {
     SCOPED_TRACE(bad);
     EXPECT_THROW(ParseMatrixRange(bad, 5, 4, &ro, &rc, &co, &cc), Error);

@@ -381,7 +381,7 @@ void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v) {
 namespace {
 
 // Parses "a:b", ":", "a:" or ":b" (inclusive) against [0, size).
-// `tolerance` extra indices past the end are allowed and clipped, as Kaldi
+// A last index below size + tolerance is allowed and clipped, as Kaldi
 // allows for rows (segments rounded to 10 ms may overrun by a frame or two).
 void ParseOneRange(const std::string &full, const std::string &part,
                    const char *what, int32 size, int32 tolerance,
