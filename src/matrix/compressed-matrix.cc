@@ -4,10 +4,12 @@
 // operations happen in float and which in double (Kaldi mixes float
 // variables with double literals such as 0.499 and 1/64.0); changing a
 // literal's type or the order of operations changes the stored bytes.
-// The build uses -std=c++17 (ISO mode), under which GCC does not contract
-// a*b+c into fused multiply-adds, which would also change the results.
+// Kaldi is built for plain SSE2, so a*b+c is two roundings there; with
+// -march=native GCC would fuse it into one FMA (in C++ mode even with
+// -std=c++17) and change the decoded values, hence the pragma.
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
+#pragma GCC optimize("fp-contract=off")
 #include "matrix/compressed-matrix.h"
 
 #include <algorithm>
