@@ -385,7 +385,12 @@ void TableWriter<Holder>::Write(const std::string &key, const T &value) {
   std::ostream &os = ark_.Stream();
   os << key << ' ';
   int64 offset = ark_.Position();
-  Holder::Write(os, opts_.binary, value);
+  try {
+    Holder::Write(os, opts_.binary, value);
+  } catch (const Error &e) {
+    LK_ERR << "Failed to write key '" << key << "' to "
+           << PrintableWxfilename(ark_name_) << ": " << e.message();
+  }
   if (opts_.flush) os.flush();
   if (os.fail())
     LK_ERR << "Write error on " << PrintableWxfilename(ark_name_)
