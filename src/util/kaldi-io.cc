@@ -17,6 +17,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <zlib.h>
+
 #include "base/log.h"
 #include "util/io-funcs.h"
 
@@ -46,6 +48,15 @@ bool SplitOffset(const std::string &s, std::string *file, int64 *offset) {
   *file = s.substr(0, colon);
   *offset = std::stoll(s.substr(colon + 1));
   return true;
+}
+
+bool IsGzipName(const std::string &f) {
+  std::string file = f;
+  size_t colon = f.rfind(':');
+  if (colon != std::string::npos &&
+      f.find_first_not_of("0123456789", colon + 1) == std::string::npos)
+    file = f.substr(0, colon);
+  return file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0;
 }
 
 void IgnoreSigpipe() {
@@ -113,9 +124,44 @@ FdStreambuf::FdStreambuf(int fd, bool owns, std::size_t buffer_size)
 
 FdStreambuf::~FdStreambuf() { Close(); }
 
+bool FdStreambuf::UseGzip(const char *mode) {
+  if (fd_ < 0) return false;
+  // gzclose() closes the descriptor it was given; give zlib its own copy so
+  // that ownership of fd_ stays as it was.
+  int dup_fd = ::dup(fd_);
+  if (dup_fd < 0) return false;
+  gz_ = gzdopen(dup_fd, mode);
+  if (gz_ == nullptr) {
+    ::close(dup_fd);
+    return false;
+  }
+  gzbuffer(gz_, 1 << 17);
+  return true;
+}
+
+long FdStreambuf::RawRead(char *s, std::size_t n) {
+  if (gz_ != nullptr) {
+    int r = gzread(gz_, s, static_cast<unsigned>(std::min<std::size_t>(n, 1 << 30)));
+    return r;
+  }
+  ssize_t r;
+  do {
+    r = ::read(fd_, s, n);
+  } while (r < 0 && errno == EINTR);
+  return r;
+}
+
 bool FdStreambuf::Close() {
   bool ok = true;
   if (writing_) ok = FlushOut();
+  if (gz_ != nullptr) {
+    int z = gzclose(gz_);
+    gz_ = nullptr;
+    if (z != Z_OK) {
+      if (writing_ && write_errno_ == 0) write_errno_ = EIO;
+      ok = false;
+    }
+  }
   if (fd_ >= 0 && owns_) {
     if (::close(fd_) != 0 && writing_) {
       if (write_errno_ == 0) write_errno_ = errno;
@@ -143,10 +189,7 @@ FdStreambuf::int_type FdStreambuf::underflow() {
     std::memmove(buf_.get() + kPutback - keep, gptr() - keep, keep);
   }
   char *start = buf_.get() + kPutback;
-  ssize_t n;
-  do {
-    n = ::read(fd_, start, size_ - kPutback);
-  } while (n < 0 && errno == EINTR);
+  long n = RawRead(start, size_ - kPutback);
   if (n <= 0) {
     setg(start - keep, start, start);
     return traits_type::eof();
@@ -181,8 +224,7 @@ std::streamsize FdStreambuf::xsgetn(char *s, std::streamsize n) {
   // Large read: straight from the descriptor into the caller's memory.
   reading_ = true;
   while (done < n && fd_ >= 0) {
-    ssize_t r = ::read(fd_, s + done, n - done);
-    if (r < 0 && errno == EINTR) continue;
+    long r = RawRead(s + done, n - done);
     if (r <= 0) break;
     consumed_ += r;
     done += r;
@@ -200,7 +242,17 @@ bool FdStreambuf::WriteAll(const char *s, std::size_t n) {
     return false;
   }
   while (n > 0) {
-    ssize_t w = ::write(fd_, s, n);
+    long w;
+    if (gz_ != nullptr) {
+      unsigned chunk = static_cast<unsigned>(std::min<std::size_t>(n, 1 << 30));
+      w = gzwrite(gz_, s, chunk);
+      if (w <= 0) {
+        write_errno_ = errno ? errno : EIO;
+        return false;
+      }
+    } else {
+      w = ::write(fd_, s, n);
+    }
     if (w < 0) {
       if (errno == EINTR) continue;
       write_errno_ = errno;
@@ -274,7 +326,7 @@ FdStreambuf::pos_type FdStreambuf::seekoff(off_type off,
 
 FdStreambuf::pos_type FdStreambuf::seekpos(pos_type pos,
                                            std::ios_base::openmode which) {
-  if (writing_ || !(which & std::ios_base::in) || fd_ < 0)
+  if (writing_ || !(which & std::ios_base::in) || fd_ < 0 || gz_ != nullptr)
     return pos_type(off_type(-1));
   int64 target = static_cast<int64>(pos);
   // Inside the current buffer: just move the pointer.
@@ -359,6 +411,17 @@ bool Input::Open(const std::string &rxfilename, bool *binary) {
   }
   buf_.reset(new FdStreambuf(fd, owns));
   buf_->SetStartOffset(offset);
+  if (IsGzipName(rxfilename) && type_ == InputType::kFile) {
+    if (!buf_->UseGzip("rb")) {
+      LK_WARN << "zlib cannot read " << rxfilename;
+      buf_.reset();
+      return false;
+    }
+  } else if (IsGzipName(rxfilename) && type_ == InputType::kOffsetFile) {
+    LK_WARN << "Cannot seek to a byte offset in a gzip file: " << rxfilename;
+    buf_.reset();
+    return false;
+  }
   is_.reset(new std::istream(buf_.get()));
   if (binary != nullptr) {
     try {
@@ -460,6 +523,12 @@ bool Output::Open(const std::string &wxfilename, bool binary,
     }
   }
   buf_.reset(new FdStreambuf(fd, owns));
+  if (type_ == OutputType::kFile && IsGzipName(wxfilename) &&
+      !buf_->UseGzip("wb6")) {
+    LK_WARN << "zlib cannot write " << wxfilename;
+    buf_.reset();
+    return false;
+  }
   os_.reset(new std::ostream(buf_.get()));
   InitKaldiOutputStream(*os_, binary && write_header);
   return true;

@@ -4,11 +4,11 @@
 //   "-" or ""            standard input
 //   "some command |"     the standard output of a shell command
 //   "file.ark:1234"      a file, positioned at byte offset 1234
-//   "path"               a file
+//   "path"               a file; "path.gz" is decompressed on the fly (zlib)
 // A wxfilename (for writing) is one of
 //   "-" or ""            standard output
 //   "| some command"     the standard input of a shell command
-//   "path"               a file
+//   "path"               a file; "path.gz" is gzip-compressed on the fly
 //
 // Streams are buffered by FdStreambuf over a raw file descriptor: large
 // block reads and writes bypass the buffer, so copying archives runs near the
@@ -27,6 +27,8 @@
 #include <string>
 
 #include "base/types.h"
+
+struct gzFile_s;  // zlib's gzFile, kept out of this header
 
 namespace lipkit {
 
@@ -60,6 +62,10 @@ class FdStreambuf : public std::streambuf {
   void SetStartOffset(int64 offset) { base_offset_ = offset; }
   /// The errno of the first failed write, or 0.
   int write_errno() const { return write_errno_; }
+  /// Reads or writes the descriptor through zlib's gzip format; call before
+  /// any I/O.  `mode` is "rb" or "wb".  False if zlib cannot open it.
+  bool UseGzip(const char *mode);
+  bool gzip() const { return gz_ != nullptr; }
 
  protected:
   int_type underflow() override;
@@ -74,7 +80,9 @@ class FdStreambuf : public std::streambuf {
  private:
   bool FlushOut();
   bool WriteAll(const char *s, std::size_t n);
+  long RawRead(char *s, std::size_t n);
   int fd_;
+  gzFile_s *gz_ = nullptr;
   bool owns_;
   std::unique_ptr<char[]> buf_;
   std::size_t size_;

@@ -339,6 +339,12 @@ bool TableWriter<Holder>::Open(const std::string &wspecifier) {
                    "records byte offsets in it)";
         return false;
       }
+      if (ark_name_.size() > 3 &&
+          ark_name_.compare(ark_name_.size() - 3, 3, ".gz") == 0) {
+        LK_WARN << "In " << wspecifier
+                << ": a gzip archive cannot be indexed by byte offsets";
+        return false;
+      }
       if (!ark_.Open(ark_name_, opts_.binary, false)) return false;
       if (!scp_.Open(scp_name_, false, false)) return false;
       break;

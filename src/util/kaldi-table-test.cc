@@ -119,6 +119,22 @@ TEST(Table, PipesInBothDirections) {
   EXPECT_EQ(ReadAll("ark:gunzip -c " + gz + " |"), data);
 }
 
+TEST(Table, GzipFilesAreReadAndWrittenDirectly) {
+  VecMap data = SampleData();
+  std::string gz = Tmp("direct.ark.gz");
+  WriteAll("ark:" + gz, data);
+  EXPECT_EQ(ReadAll("ark:" + gz), data);
+  // It is a real gzip file: the gzip tool reads it.
+  EXPECT_EQ(ReadAll("ark:gunzip -c " + gz + " |"), data);
+  Int32VectorWriter w;
+  EXPECT_FALSE(w.Open("ark,scp:" + gz + "," + Tmp("direct.scp")));
+  {
+    std::ofstream os(Tmp("gzoffset.scp"));
+    os << "a " << gz << ":2\n";
+  }
+  EXPECT_THROW(ReadAll("scp:" + Tmp("gzoffset.scp")), Error);
+}
+
 TEST(Table, FailingOutputPipeMakesCloseFail) {
   Int32VectorWriter w("ark:| cat > /dev/null; exit 3");
   w.Write("a", {1});
