@@ -87,6 +87,7 @@ template bool ConvertStringToInteger(const std::string &, uint32 *);
 template bool ConvertStringToInteger(const std::string &, int64 *);
 template bool ConvertStringToInteger(const std::string &, uint64 *);
 template bool ConvertStringToInteger(const std::string &, int16 *);
+template bool ConvertStringToInteger(const std::string &, uint16 *);
 template bool ConvertStringToInteger(const std::string &, uint8 *);
 template bool ConvertStringToReal(const std::string &, float *);
 template bool ConvertStringToReal(const std::string &, double *);
