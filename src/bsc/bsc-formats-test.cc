@@ -157,6 +157,7 @@ TEST(BscFormats, PlainCsvAndJson) {
   nlohmann::json parsed = nlohmann::json::parse(js.str());
   EXPECT_EQ(parsed["frames"][1][1].get<double>(), 0.25);
   EXPECT_EQ(FloatToShortestString(0.1f), "0.1");
+  EXPECT_EQ(FloatToShortestString(5e-4f), "0.0005");
   EXPECT_EQ(std::stof(FloatToShortestString(1.0f / 3)), 1.0f / 3);
 }
 

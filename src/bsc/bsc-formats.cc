@@ -44,8 +44,11 @@ const std::vector<std::string> &LiveLinkFaceColumns() {
 }
 
 std::string FloatToShortestString(float v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  // Fixed notation: some CSV readers in animation tools do not take
+  // exponents; BSCs are near [0, 1] so the text stays short.
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed);
+  if (res.ec != std::errc()) res = std::to_chars(buf, buf + sizeof(buf), v);
   return std::string(buf, res.ptr);
 }
 

@@ -88,7 +88,7 @@ void WriteBscCsv(const MatrixF &bsc, const BscNames &names, double frame_rate,
 void WriteBscJson(const std::string &key, const MatrixF &bsc,
                   const BscNames &names, double frame_rate, std::ostream &os);
 
-/// Shortest decimal text that reads back to exactly `v`.
+/// Shortest fixed-notation decimal text that reads back to exactly `v`.
 std::string FloatToShortestString(float v);
 
 }  // namespace lipkit

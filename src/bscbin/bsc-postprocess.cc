@@ -1,0 +1,97 @@
+// bscbin/bsc-postprocess.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include <iostream>
+#include <memory>
+
+#include "base/log.h"
+#include "bsc/bsc-names.h"
+#include "bsc/bsc-postprocess.h"
+#include "matrix/table-types.h"
+#include "util/parse-options.h"
+
+int main(int argc, char *argv[]) {
+  using namespace lipkit;
+  try {
+    const char *usage =
+        "Post-process predicted blendshape coefficients before rendering (the\n"
+        "paper's section 4.2): moving median of --median-window frames; bias\n"
+        "normalisation, i.e. per coefficient the moving minimum over\n"
+        "--bias-window frames, averaged over --bias-average-window frames and\n"
+        "subtracted; scaling by --global-scale, by --extra-scale for\n"
+        "--extra-scale-names and by --scales-file; clamping to [0, 1].\n"
+        "Frames beyond an utterance's ends count as copies of its first and\n"
+        "last frames.  --online runs the streaming form (same numbers; output\n"
+        "delay printed with --verbose=1).\n"
+        "\n"
+        "Usage: bsc-postprocess [options] --names=<names-file> "
+        "<bsc-rspecifier> <bsc-wspecifier>\n"
+        "e.g.: bsc-postprocess --names=conf/bsc_names_speech32.txt "
+        "ark:tests/data/bsc/pred32.txt ark,t:-\n";
+    ParseOptions po(usage);
+    BscPostprocessOptions opts;
+    std::string names_file;
+    bool online = false;
+    opts.Register(&po);
+    po.Register("names", &names_file,
+                "Names file of the input columns (required), e.g. "
+                "conf/bsc_names_speech32.txt");
+    po.Register("online", &online,
+                "Process frame by frame with the streaming post-processor");
+    po.Read(argc, argv);
+    if (po.NumArgs() != 2) {
+      po.PrintUsage();
+      return 1;
+    }
+    if (names_file.empty()) LK_ERR << "--names is required";
+    opts.Validate();
+    BscNames names = BscNames::Read(names_file);
+    VectorD scales = ComputeBscScales(opts, names);
+    std::unique_ptr<OnlineBscPostprocessor> streamer;
+    if (online) {
+      streamer.reset(new OnlineBscPostprocessor(opts, scales));
+      LK_VLOG(1) << "streaming delay " << streamer->Delay() << " frames";
+    }
+    SequentialBaseFloatMatrixReader reader(po.GetArg(1));
+    BaseFloatMatrixWriter writer(po.GetArg(2));
+    int64 num_done = 0, num_fail = 0;
+    MatrixF out;
+    for (; !reader.Done(); reader.Next()) {
+      const std::string &key = reader.Key();
+      const MatrixF &in = reader.Value();
+      try {
+        if (in.cols() != names.Dim())
+          LK_ERR << in.cols() << " columns, but " << names_file << " has "
+                 << names.Dim() << " names";
+        if (streamer) {
+          streamer->Reset();
+          out.resize(in.rows(), in.cols());
+          int64 t_out = 0;
+          VectorF frame;
+          for (int64 t = 0; t < in.rows(); ++t) {
+            streamer->AcceptFrame(in.row(t).transpose());
+            while (streamer->GetFrame(&frame)) out.row(t_out++) = frame.transpose();
+          }
+          streamer->InputFinished();
+          while (streamer->GetFrame(&frame)) out.row(t_out++) = frame.transpose();
+        } else {
+          PostprocessBsc(opts, scales, in, &out);
+        }
+      } catch (const Error &e) {
+        LK_WARN << "Key '" << key << "': " << e.what();
+        ++num_fail;
+        continue;
+      }
+      writer.Write(key, out);
+      ++num_done;
+    }
+    bool ok = reader.Close();
+    ok = writer.Close() && ok;
+    LK_LOG << "Post-processed " << num_done << " utterances, " << num_fail
+           << " failed.";
+    return (ok && num_done > 0 && num_fail == 0) ? 0 : 1;
+  } catch (const std::exception &e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,3 @@
+# bscbin: bsc-postprocess, compute-bsc-error, compute-mann-whitney,
+# bsc-export, bsc-import.
+BIN_LIBS_bscbin := bsc
