@@ -1,0 +1,2 @@
+# avsynthbin: phones-to-bsc.
+BIN_LIBS_avsynthbin := avsynth
