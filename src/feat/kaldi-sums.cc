@@ -73,18 +73,32 @@ float GemvColumnSse(const float *a, const float *x, int32 n) {
 float KaldiDot(const float *x, const float *y, int32 n) {
   const int32 n1 = n & ~31;
   const float blocks = n1 > 0 ? DotBlocks32(x, y, n1) : 0.0f;
-  double dot = 0.0;
-  for (int32 i = n1; i < n; i++) dot += y[i] * x[i];
+  // Kaldi's BLAS adds the rest one by one in double; in double the order
+  // does not show once rounded to float, so four chains are used (speed).
+  double d0 = 0.0, d1 = 0.0, d2 = 0.0, d3 = 0.0;
+  int32 i = n1;
+  for (; i + 4 <= n; i += 4) {
+    d0 += y[i] * x[i];
+    d1 += y[i + 1] * x[i + 1];
+    d2 += y[i + 2] * x[i + 2];
+    d3 += y[i + 3] * x[i + 3];
+  }
+  for (; i < n; i++) d0 += y[i] * x[i];
+  double dot = (d0 + d1) + (d2 + d3);
   dot += blocks;
   return static_cast<float>(dot);
 }
 
 float KaldiSum(const float *x, int32 n) {
-  double dot = 0.0;
+  double d0 = 0.0, d1 = 0.0;
   int32 i = 0;
-  for (; i + 2 <= n; i += 2) dot += x[i] + x[i + 1];
-  for (; i < n; i++) dot += x[i];
-  return static_cast<float>(dot);
+  for (; i + 4 <= n; i += 4) {
+    d0 += x[i] + x[i + 1];
+    d1 += x[i + 2] + x[i + 3];
+  }
+  for (; i + 2 <= n; i += 2) d0 += x[i] + x[i + 1];
+  for (; i < n; i++) d0 += x[i];
+  return static_cast<float>(d0 + d1);
 }
 
 void KaldiMatVec(const float *a, int32 rows, int32 cols, const float *x,

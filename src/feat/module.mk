@@ -8,4 +8,4 @@ LIB_EXT_feat := -lsndfile -lsoxr -lfftw3f
 # to form) change the low-energy bins by up to 1e-4.  Products are kept
 # separate in this library; the few fused multiply-adds that Kaldi's BLAS
 # kernels do are written out (std::fma in kaldi-sums.cc).
-build/obj/feat/%.o: LIPKIT_CXXFLAGS += -ffp-contract=off
+build/obj/feat/%.o: LIPKIT_CXXFLAGS += -ffp-contract=off -O3

@@ -22,6 +22,23 @@ RealFft::RealFft(int32 n, FftEngine engine) : n_(n) {
   out_ = reinterpret_cast<float *>(fftwf_alloc_complex(half));
   if (in_ == nullptr || out_ == nullptr)
     LK_ERR << "Out of memory allocating an FFT of size " << n;
+  // w^k = exp(-2 pi i k / n) by repeated multiplication in float, exactly
+  // as Kaldi makes them for every frame; made once here.
+  {
+    const float root_re = std::cos(static_cast<float>(-2.0 * M_PI / n));
+    const float root_im = std::sin(static_cast<float>(-2.0 * M_PI / n));
+    float kn_re = 1.0f, kn_im = 0.0f;
+    twiddle_.resize(2 * (half / 2 + 1));
+    for (int32 k = 1; 2 * k <= half; k++) {
+      const float t_re = kn_re * root_re - kn_im * root_im;
+      kn_im = kn_re * root_im + kn_im * root_re;
+      kn_re = t_re;
+      twiddle_[2 * k] = kn_re;
+      twiddle_[2 * k + 1] = kn_im;
+    }
+  }
+  re_.resize(half);
+  im_.resize(half);
   if (!split_radix_) {
     fftwf_plan p = fftwf_plan_dft_1d(half, reinterpret_cast<fftwf_complex *>(in_),
                                      reinterpret_cast<fftwf_complex *>(out_),
@@ -31,8 +48,8 @@ RealFft::RealFft(int32 n, FftEngine engine) : n_(n) {
     return;
   }
   while ((1 << logn_) < half) logn_++;
-  re_.resize(half);
-  im_.resize(half);
+  work_re_.resize(half);
+  work_im_.resize(half);
   bitrev_.resize(half);
   for (int32 i = 0; i < half; i++) {
     int32 r = 0;
@@ -132,26 +149,35 @@ void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
   const float sqhalf = static_cast<float>(M_SQRT1_2);
   const int32 nel = m4 - 2;
   const float *t = logn >= 4 ? tables_[logn].data() : nullptr;
-  int32 j = 0;
-  for (int32 k = 1; k < m4; k++) {
-    if (k == m8) {
-      float u = sqhalf * (ar[k] + ai[k]);
-      ai[k] = sqhalf * (ai[k] - ar[k]);
-      ar[k] = u;
-      u = sqhalf * (bi[k] - br[k]);
-      bi[k] = -sqhalf * (br[k] + bi[k]);
-      br[k] = u;
-      continue;
+  // Table entry j belongs to k = j + 1 below m/8 and to k = j + 2 above it
+  // (m/8 itself uses sqrt(1/2)); two branch-free loops that vectorize.
+  auto rotate = [&](int32 k_begin, int32 k_end, int32 j_offset) {
+    const float *c1 = t, *s1 = t + nel, *d1 = t + 2 * nel, *c3 = t + 3 * nel,
+                *s3 = t + 4 * nel, *d3 = t + 5 * nel;
+    for (int32 k = k_begin; k < k_end; k++) {
+      const int32 j = k - j_offset;
+      float u = c1[j] * (ar[k] + ai[k]);
+      float v = s1[j] * ar[k] + u;
+      ar[k] = d1[j] * ai[k] + u;
+      ai[k] = v;
+      u = c3[j] * (br[k] + bi[k]);
+      v = s3[j] * br[k] + u;
+      br[k] = d3[j] * bi[k] + u;
+      bi[k] = v;
     }
-    float u = t[j] * (ar[k] + ai[k]);
-    float v = t[nel + j] * ar[k] + u;
-    ar[k] = t[2 * nel + j] * ai[k] + u;
-    ai[k] = v;
-    u = t[3 * nel + j] * (br[k] + bi[k]);
-    v = t[4 * nel + j] * br[k] + u;
-    br[k] = t[5 * nel + j] * bi[k] + u;
-    bi[k] = v;
-    j++;
+  };
+  if (t != nullptr) {
+    rotate(1, m8, 1);
+    rotate(m8 + 1, m4, 2);
+  }
+  {
+    const int32 k = m8;
+    float u = sqhalf * (ar[k] + ai[k]);
+    ai[k] = sqhalf * (ai[k] - ar[k]);
+    ar[k] = u;
+    u = sqhalf * (bi[k] - br[k]);
+    bi[k] = -sqhalf * (br[k] + bi[k]);
+    br[k] = u;
   }
   SplitRadix(xr, xi, logn - 1);
   SplitRadix(xr + m2, xi + m2, logn - 2);
@@ -160,40 +186,34 @@ void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
 
 void RealFft::PowerSpectrum(float *power) {
   const int32 n = n_, n2 = n / 2;
-  // B_k, the n/2-point complex FFT of x[2m] + i x[2m+1], as (re, im) pairs
-  // reached through br(k), bi(k).
-  const float *re, *im;
-  const int32 *rev = nullptr;
-  int32 stride;
+  // B_k, the n/2-point complex FFT of x[2m] + i x[2m+1], in natural order
+  // in re[k], im[k].
+  float *re = re_.data(), *im = im_.data();
   if (split_radix_) {
-    float *xr = re_.data(), *xi = im_.data();
+    float *xr = work_re_.data(), *xi = work_im_.data();
     for (int32 k = 0; k < n2; k++) {
       xr[k] = in_[2 * k];
       xi[k] = in_[2 * k + 1];
     }
     SplitRadix(xr, xi, logn_);
-    re = xr;
-    im = xi;
-    rev = bitrev_.data();
-    stride = 1;
+    const int32 *rev = bitrev_.data();
+    for (int32 k = 0; k < n2; k++) {
+      re[k] = xr[rev[k]];
+      im[k] = xi[rev[k]];
+    }
   } else {
     fftwf_execute(static_cast<fftwf_plan>(plan_));
-    re = out_;
-    im = out_ + 1;
-    stride = 2;
+    for (int32 k = 0; k < n2; k++) {
+      re[k] = out_[2 * k];
+      im[k] = out_[2 * k + 1];
+    }
   }
-  auto idx = [&](int32 k) { return (rev ? rev[k] : k) * stride; };
   // Split into the real spectrum: A_k = C_k + w^k D_k, w = exp(-2 pi i / n),
-  // C_k = (B_k + conj B_{n/2-k}) / 2, D_k = -i (B_k - conj B_{n/2-k}) / 2;
-  // w^k by repeated multiplication in float, as Kaldi makes it.
-  const float root_re = std::cos(static_cast<float>(-2.0 * M_PI / n));
-  const float root_im = std::sin(static_cast<float>(-2.0 * M_PI / n));
-  float kn_re = 1.0f, kn_im = 0.0f;
+  // C_k = (B_k + conj B_{n/2-k}) / 2, D_k = -i (B_k - conj B_{n/2-k}) / 2.
+  const float *tw = twiddle_.data();
   for (int32 k = 1; 2 * k <= n2; k++) {
-    const float t_re = kn_re * root_re - kn_im * root_im;
-    kn_im = kn_re * root_im + kn_im * root_re;
-    kn_re = t_re;
-    const int32 p = idx(k), q = idx(n2 - k);
+    const float kn_re = tw[2 * k], kn_im = tw[2 * k + 1];
+    const int32 p = k, q = n2 - k;
     const float ck_re = 0.5f * (re[p] + re[q]);
     const float ck_im = 0.5f * (im[p] - im[q]);
     const float dk_re = 0.5f * (im[p] + im[q]);
@@ -210,8 +230,7 @@ void RealFft::PowerSpectrum(float *power) {
     }
     power[k] = a_re * a_re + a_im * a_im;
   }
-  const int32 z = idx(0);
-  const float zeroth = re[z] + im[z], nyq = re[z] - im[z];
+  const float zeroth = re[0] + im[0], nyq = re[0] - im[0];
   power[0] = zeroth * zeroth;
   power[n2] = nyq * nyq;
 }

@@ -47,7 +47,9 @@ class RealFft {
   int32 logn_ = 0;               // log2(n/2) for the split radix
   std::vector<std::vector<float>> tables_;  // per level >= 4
   std::vector<int32> bitrev_;
-  std::vector<float> re_, im_;
+  std::vector<float> twiddle_;  // w^k, k = 1 .. n/4, as Kaldi's recurrence makes them
+  std::vector<float> work_re_, work_im_;  // split radix, bit-reversed
+  std::vector<float> re_, im_;            // B_k in natural order
   float *in_;
   float *out_;  // FFTW: n/2 complex values
   void *plan_ = nullptr;
