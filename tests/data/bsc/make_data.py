@@ -84,3 +84,8 @@ with open(os.path.join(out, "take30.csv"), "w") as f:
         f.write("10:20:%02d:%02d.000,61," % (s, i % 30)
                 + ",".join("%.5f" % v for v in row)
                 + ",0.1,-0.2,0.05,0,0,0,0,0,0\n")
+
+# small32.txt: two short utterances (5 and 3 frames) of 32 speech shapes,
+# for the export tests.
+small = [("a1", np.round(curves(5, 32), 4)), ("a2", np.round(curves(3, 32), 4))]
+write_ark(os.path.join(out, "small32.txt"), small)
