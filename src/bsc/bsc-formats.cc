@@ -195,8 +195,19 @@ void ResampleLinear(const std::vector<double> &times, const MatrixF &values,
       out->row(k) = values.row(times.size() - 1);
       continue;
     }
+    // A frame time within 1 us of a sample takes the sample as it is:
+    // t0 + k / rate and a parsed timecode differ by rounding only, and
+    // timecodes resolve 1/1000 frame (>= 8 us), so nothing real is lost.
+    const double kSnap = 1e-6;
+    if (std::fabs(t - times[i]) <= kSnap) {
+      out->row(k) = values.row(i);
+      continue;
+    }
+    if (std::fabs(times[i + 1] - t) <= kSnap) {
+      out->row(k) = values.row(i + 1);
+      continue;
+    }
     double w = (t - times[i]) / (times[i + 1] - times[i]);
-    if (w < 0) w = 0;  // only in the slack before times[0]
     for (int64 j = 0; j < values.cols(); ++j) {
       double a = values(i, j), b = values(i + 1, j);
       (*out)(k, j) = static_cast<float>(a + (b - a) * w);

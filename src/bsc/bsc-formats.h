@@ -60,7 +60,8 @@ void ReadLiveLinkCsv(std::istream &is, const std::string &source,
 
 /// Linear interpolation of samples at `times` (strictly increasing) at
 /// times[0] + k / frame_rate for k = 0 .. floor((times.back() - times[0])
-/// * frame_rate), one output row each.
+/// * frame_rate), one output row each.  A frame time within 1 us of a
+/// sample time takes that sample unchanged.
 void ResampleLinear(const std::vector<double> &times, const MatrixF &values,
                     double frame_rate, MatrixF *out);
 
