@@ -93,6 +93,7 @@ TEST(MannWhitney, BadInputIsAnError) {
   MannWhitneyOptions opts;
   EXPECT_THROW(MannWhitneyU({}, {1.0}, opts), Error);
   EXPECT_THROW(MannWhitneyU({NAN}, {1.0}, opts), Error);
+  EXPECT_THROW(MannWhitneyExactSf(10, 1000, 1000), Error);  // too large
   opts.alternative = "both";
   EXPECT_THROW(MannWhitneyU({1.0}, {2.0}, opts), Error);
   opts.alternative = "two-sided";

@@ -50,6 +50,14 @@ double MannWhitneyExactSf(int64 k, int32 m, int32 n) {
   const int64 max_u = static_cast<int64>(m) * n;
   if (k <= 0) return 1.0;
   if (k > max_u) return 0.0;
+  // The counts reach C(m+n, m); past double's range (and long before, in
+  // time and memory) the normal approximation is the only sensible method.
+  double log_total = std::lgamma(m + n + 1.0) - std::lgamma(m + 1.0) -
+                     std::lgamma(n + 1.0);
+  if (log_total > 700.0 || static_cast<double>(m + 1) * (max_u + 1) > 2e8)
+    LK_ERR << "samples of sizes " << m << " and " << n
+           << " are too large for the exact Mann-Whitney distribution; use "
+              "--method=asymptotic (or auto)";
   // Walk through the m + n ranks in order; count[a][u] is the number of
   // ways to have placed a values of the first sample among the ranks so far
   // with statistic u (each first-sample value adds the number of second-
