@@ -59,6 +59,16 @@ bool IsGzipName(const std::string &f) {
   return file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0;
 }
 
+// popen() with a warning on failure; stdout is flushed first so that a
+// command writing to it cannot interleave with our buffered output.
+FILE *StartPipe(const std::string &cmd, const char *mode) {
+  std::fflush(stdout);
+  FILE *p = ::popen(cmd.c_str(), mode);
+  if (p == nullptr)
+    LK_WARN << "Failed to start command '" << cmd << "': " << std::strerror(errno);
+  return p;
+}
+
 void IgnoreSigpipe() {
   static bool done = false;
   if (!done) {
@@ -396,14 +406,8 @@ bool Input::Open(const std::string &rxfilename, bool *binary) {
       break;
     }
     case InputType::kPipe: {
-      std::string cmd = rxfilename.substr(0, rxfilename.find_last_of('|'));
-      std::fflush(stdout);
-      pipe_ = ::popen(cmd.c_str(), "r");
-      if (pipe_ == nullptr) {
-        LK_WARN << "Failed to start command '" << cmd << "': "
-                << std::strerror(errno);
-        return false;
-      }
+      pipe_ = StartPipe(rxfilename.substr(0, rxfilename.find_last_of('|')), "r");
+      if (pipe_ == nullptr) return false;
       fd = ::fileno(pipe_);
       owns = false;
       break;
@@ -509,14 +513,8 @@ bool Output::Open(const std::string &wxfilename, bool binary,
       }
       break;
     case OutputType::kPipe: {
-      std::string cmd = wxfilename.substr(wxfilename.find_first_of('|') + 1);
-      std::fflush(stdout);
-      pipe_ = ::popen(cmd.c_str(), "w");
-      if (pipe_ == nullptr) {
-        LK_WARN << "Failed to start command '" << cmd << "': "
-                << std::strerror(errno);
-        return false;
-      }
+      pipe_ = StartPipe(wxfilename.substr(wxfilename.find_first_of('|') + 1), "w");
+      if (pipe_ == nullptr) return false;
       fd = ::fileno(pipe_);
       owns = false;
       break;
