@@ -307,6 +307,25 @@ TEST(KaldiMatrix, BinaryErrors) {
   EXPECT_NE(e.find("number of rows"), std::string::npos) << e;
   e = ErrorOf("FM " + std::string("\x08", 1) + Int32(2), true);
   EXPECT_FALSE(e.empty());
+  auto verr = [](const std::string &bytes) -> std::string {
+    std::istringstream is(bytes);
+    VectorD v;
+    try {
+      ReadKaldiVector(is, true, &v);
+    } catch (const Error &e) {
+      return e.what();
+    }
+    return "";
+  };
+  e = verr("DV " + Int32(-2));
+  EXPECT_NE(e.find("impossible dimension -2"), std::string::npos) << e;
+  e = verr("DV " + Int32(3) + std::string(12, 'a'));
+  EXPECT_NE(e.find("truncated: expected 3 doubles, got end of file after 1"),
+            std::string::npos)
+      << e;
+  e = verr("FM " + Int32(3));
+  EXPECT_NE(e.find("expected token FV or DV, got 'FM'"), std::string::npos)
+      << e;
 }
 
 TEST(KaldiMatrix, EveryTruncationThrows) {

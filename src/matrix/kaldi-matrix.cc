@@ -65,10 +65,13 @@ void CheckDims(int64 rows, int64 cols, const std::string &token) {
 }
 
 // Reads rows*cols raw values of type T in one read() call, so large
-// matrices are read at the speed of the stream.
+// matrices are read at the speed of the stream.  rows < 0 means a vector
+// of cols elements (for the error message).
 template <typename T>
 void ReadRawBlock(std::istream &is, int32 rows, int32 cols,
                   const std::string &token, T *data) {
+  const bool vector = rows < 0;
+  if (vector) rows = 1;
   std::streamsize bytes =
       static_cast<std::streamsize>(rows) * cols * sizeof(T);
   if (bytes == 0) return;
@@ -76,6 +79,10 @@ void ReadRawBlock(std::istream &is, int32 rows, int32 cols,
   if (is.gcount() != bytes) {
     std::streamsize got = is.gcount();
     std::streamsize row_bytes = static_cast<std::streamsize>(cols) * sizeof(T);
+    if (vector)
+      LK_ERR << "Reading " << token << ": truncated: expected " << cols << " "
+             << RealName<T>() << "s, got end of file after "
+             << got / static_cast<std::streamsize>(sizeof(T));
     LK_ERR << "Reading " << token << ": truncated: expected " << rows << "x"
            << cols << " " << RealName<T>() << "s, got end of file after row "
            << (got / row_bytes) << " (" << got << " of " << bytes
@@ -361,17 +368,17 @@ void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v) {
   if (token != "FV" && token != "DV")
     LK_ERR << "Reading vector: expected token FV or DV, got '" << token << "'";
   int32 dim = ReadDim(is, "dimension", token);
-  CheckDims(1, dim, token);
+  if (dim < 0) LK_ERR << "Reading " << token << ": impossible dimension " << dim;
   if (token == VectorToken<Real>()) {
     v->resize(dim);
-    ReadRawBlock(is, 1, dim, token, v->data());
+    ReadRawBlock(is, -1, dim, token, v->data());
   } else if (token == "FV") {
     Vector<float> tmp(dim);
-    ReadRawBlock(is, 1, dim, token, tmp.data());
+    ReadRawBlock(is, -1, dim, token, tmp.data());
     *v = tmp.template cast<Real>();
   } else {
     Vector<double> tmp(dim);
-    ReadRawBlock(is, 1, dim, token, tmp.data());
+    ReadRawBlock(is, -1, dim, token, tmp.data());
     *v = tmp.template cast<Real>();
   }
 }
