@@ -284,6 +284,38 @@ TEST(CompressedMatrix, EveryTruncationThrows) {
   }
 }
 
+// Corrupting bytes of valid archives (seeded) must give lipkit::Error or a
+// parse, never a crash or another exception.
+TEST(CompressedMatrix, CorruptedArchivesFailCleanly) {
+  std::mt19937 rng(23);
+  for (const char *f : {"compressed_small.ark", "compressed_method2.ark",
+                        "compressed_method5.ark", "float_matrix.ark",
+                        "double_matrix.ark", "float_vector.ark"}) {
+    SCOPED_TRACE(f);
+    const std::string bytes = ReadFile(std::string(kFormats) + f);
+    int parsed = 0, failed = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      std::string b = bytes;
+      int n = 1 + rng() % 3;
+      for (int i = 0; i < n; ++i)
+        b[rng() % b.size()] = static_cast<char>(rng() % 256);
+      try {
+        if (std::string(f) == "float_vector.ark")
+          ParseArchive<VectorHolder<float>>(b);
+        else if (std::string(f).compare(0, 10, "compressed") == 0)
+          ParseArchive<CompressedMatrixHolder>(b);
+        else
+          ParseArchive<MatrixHolder<double>>(b);
+        ++parsed;
+      } catch (const Error &) {
+        ++failed;
+      }
+    }
+    EXPECT_GT(failed, 0);
+    EXPECT_GT(parsed, 0);
+  }
+}
+
 TEST(CompressedMatrix, BadInput) {
   auto err = [](const std::string &bytes) -> std::string {
     std::istringstream is(bytes);

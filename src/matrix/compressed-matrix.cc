@@ -360,12 +360,23 @@ void CompressedMatrix::ReadAfterToken(std::istream &is,
            << "): impossible dimensions " << h.num_rows << " x "
            << h.num_cols;
   int64 size = StoredSize(token, h.num_rows, h.num_cols);
-  data_.resize(size);
+  // The buffer grows (doubling, from 16 MB) only as data actually arrives,
+  // so a corrupt header cannot make us allocate and zero gigabytes; typical
+  // matrices are read in one call.
+  const int64 kFirstChunk = 16 << 20;
+  const int64 hs = static_cast<int64>(sizeof(h));
+  const int64 rest = size - hs;
+  int64 got = 0;
+  data_.resize(hs + std::min(rest, kFirstChunk));
   std::memcpy(data_.data(), &h, sizeof(h));
-  std::streamsize rest = static_cast<std::streamsize>(size - sizeof(h));
-  is.read(reinterpret_cast<char *>(data_.data() + sizeof(h)), rest);
-  if (is.gcount() != rest) {
-    std::streamsize got = is.gcount();
+  while (true) {
+    int64 want = static_cast<int64>(data_.size()) - hs - got;
+    is.read(reinterpret_cast<char *>(data_.data() + hs + got), want);
+    got += is.gcount();
+    if (is.gcount() != want || got == rest) break;
+    data_.resize(hs + std::min(rest, 2 * got));
+  }
+  if (got != rest) {
     data_.clear();
     LK_ERR << "Reading compressed matrix (" << token << ", " << h.num_rows
            << " x " << h.num_cols << "): truncated: expected " << rest

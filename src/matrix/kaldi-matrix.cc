@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <type_traits>
 #include <vector>
@@ -29,6 +30,18 @@ const int64 kMaxElements = std::numeric_limits<int32>::max();
 template <typename Real>
 const char *RealName() {
   return std::is_same<Real, float>::value ? "float" : "double";
+}
+
+// Allocates a rows x cols matrix; a corrupt header can ask for more memory
+// than there is, which becomes an error naming the sizes.
+template <typename M>
+void Allocate(int64 rows, int64 cols, const std::string &token, M *m) {
+  try {
+    m->resize(rows, cols);
+  } catch (const std::bad_alloc &) {
+    LK_ERR << "Reading " << token << ": cannot allocate " << rows << " x "
+           << cols << " (corrupt header?)";
+  }
 }
 
 template <typename Real>
@@ -312,14 +325,16 @@ void ReadKaldiMatrix(std::istream &is, bool binary, Matrix<Real> *m) {
       return;
     }
     if (token == MatrixToken<Real>()) {
-      m->resize(rows, cols);
+      Allocate(rows, cols, token, m);
       ReadRawBlock(is, rows, cols, token, m->data());
     } else if (token == "FM") {
-      Matrix<float> tmp(rows, cols);
+      Matrix<float> tmp;
+      Allocate(rows, cols, token, &tmp);
       ReadRawBlock(is, rows, cols, token, tmp.data());
       *m = tmp.template cast<Real>();
     } else {
-      Matrix<double> tmp(rows, cols);
+      Matrix<double> tmp;
+      Allocate(rows, cols, token, &tmp);
       ReadRawBlock(is, rows, cols, token, tmp.data());
       *m = tmp.template cast<Real>();
     }
@@ -370,14 +385,16 @@ void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v) {
   int32 dim = ReadDim(is, "dimension", token);
   if (dim < 0) LK_ERR << "Reading " << token << ": impossible dimension " << dim;
   if (token == VectorToken<Real>()) {
-    v->resize(dim);
+    Allocate(dim, 1, token, v);
     ReadRawBlock(is, -1, dim, token, v->data());
   } else if (token == "FV") {
-    Vector<float> tmp(dim);
+    Vector<float> tmp;
+    Allocate(dim, 1, token, &tmp);
     ReadRawBlock(is, -1, dim, token, tmp.data());
     *v = tmp.template cast<Real>();
   } else {
-    Vector<double> tmp(dim);
+    Vector<double> tmp;
+    Allocate(dim, 1, token, &tmp);
     ReadRawBlock(is, -1, dim, token, tmp.data());
     *v = tmp.template cast<Real>();
   }
