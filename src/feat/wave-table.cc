@@ -4,6 +4,7 @@
 #include "feat/wave-table.h"
 
 #include "base/log.h"
+#include "util/text-utils.h"
 
 namespace lipkit {
 
@@ -70,6 +71,50 @@ void SequentialWaveReader::OpenValue(WaveSource *wave) {
 bool SequentialWaveReader::Close() {
   if (!script_ && archive_.IsOpen()) return archive_.Close() == 0;
   return true;
+}
+
+WaveArchiveWriter::WaveArchiveWriter(const std::string &wspecifier) {
+  std::string ark, scp;
+  WspecifierOptions opts;
+  const WspecifierType type = ClassifyWspecifier(wspecifier, &ark, &scp, &opts);
+  if (type != WspecifierType::kArchive && type != WspecifierType::kBoth)
+    LK_ERR << "Invalid wspecifier '" << wspecifier
+           << "' for audio (expected ark:out.ark or ark,scp:out.ark,out.scp)";
+  if (!opts.binary)
+    LK_ERR << "Audio archives are binary; remove the t option from "
+           << wspecifier;
+  both_ = type == WspecifierType::kBoth;
+  flush_ = opts.flush;
+  ark_name_ = ark;
+  if (both_ && ClassifyWxfilename(ark) != OutputType::kFile)
+    LK_ERR << "In " << wspecifier << ": the archive of ark,scp must be a file";
+  if (!ark_.Open(ark, true, false))
+    LK_ERR << "Cannot open " << PrintableWxfilename(ark) << " for writing";
+  if (both_ && !scp_.Open(scp, false, false))
+    LK_ERR << "Cannot open " << PrintableWxfilename(scp) << " for writing";
+}
+
+void WaveArchiveWriter::Write(const std::string &key, float samp_freq,
+                              const MatrixF &data) {
+  if (!IsToken(key))
+    LK_ERR << "Invalid key '" << key
+           << "' (keys must be non-empty and contain no whitespace)";
+  std::ostream &os = ark_.Stream();
+  os << key << ' ';
+  const int64 offset = ark_.Position();
+  WriteWave16(os, samp_freq, data);
+  if (both_) scp_.Stream() << key << ' ' << ark_name_ << ':' << offset << '\n';
+  if (flush_) os.flush();
+  if (os.fail())
+    LK_ERR << "Write error on " << PrintableWxfilename(ark_name_)
+           << " while writing key '" << key << "'";
+}
+
+bool WaveArchiveWriter::Close() {
+  bool ok = true;
+  if (ark_.IsOpen() && !ark_.Close()) ok = false;
+  if (scp_.IsOpen() && !scp_.Close()) ok = false;
+  return ok;
 }
 
 WaveScriptIndex::WaveScriptIndex(const std::string &rspecifier) {

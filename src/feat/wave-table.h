@@ -44,6 +44,22 @@ class SequentialWaveReader {
   Input archive_;
 };
 
+/// Writes a wave archive ("ark:" or "ark,scp:"): each entry is "key " and a
+/// 16-bit PCM RIFF/WAV file, as Kaldi writes them.
+class WaveArchiveWriter {
+ public:
+  /// Opens or throws.
+  explicit WaveArchiveWriter(const std::string &wspecifier);
+  /// data: channels x samples in the int16 range.
+  void Write(const std::string &key, float samp_freq, const MatrixF &data);
+  bool Close();
+
+ private:
+  bool both_ = false, flush_ = false;
+  std::string ark_name_;
+  Output ark_, scp_;
+};
+
 /// Looks recordings up by key in a wav.scp (extract-segments).
 class WaveScriptIndex {
  public:
