@@ -11,7 +11,7 @@ noise=false
 reverb=false
 audio_48k=false
 nj=2
-cmd=utils/run.pl
+cmd=""
 text_files="/usr/share/games/fortunes/fortunes /usr/share/games/fortunes/literature /usr/share/games/fortunes/riddles"
 usage="Usage: local/make_corpus.sh [options] <corpus-dir> <data-dir>
 Writes audio to <corpus-dir>/wav/16k (and 48k), and Kaldi data directories
@@ -30,7 +30,7 @@ Options:
   --reverb true          sox room reverberation
   --audio-48k true       48 kHz copies for the audio-visual part
   --nj N                 parallel jobs (default $nj)
-  --cmd CMD              job runner (default $cmd)
+  --cmd CMD              job runner (default utils/run.pl; utils/slurm.pl on a cluster)
   --text-files 'F...'    fortune files for the sentences
 e.g.: local/make_corpus.sh --num-speakers 4 --utts-per-speaker 3 corpus data"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -38,6 +38,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 if [ $# -ne 2 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
 corpus="$1"; data="$2"
 export LC_ALL=C
+[ -n "$cmd" ] || cmd="$here/../utils/run.pl"
 err() { echo "make_corpus.sh: $*" >&2; exit 1; }
 [[ "$nj" =~ ^[1-9][0-9]*$ ]] || err "--nj must be a positive integer, got '$nj'"
 command -v espeak-synth > /dev/null || err "espeak-synth not on PATH (build lipkit with make, then . ./path.sh)"
@@ -71,7 +72,7 @@ for set in train dev test; do
   awk -v w="$wav16" '{ print $1, w "/" $1 ".wav" }' "$plan/$set.utts" > "$d/wav.scp"
   awk 'NR == FNR { want[$1] = 1; next } ($1 in want) { print $1, $4 }' "$plan/$set.spk" "$plan/speakers.txt" | sort > "$d/spk2gender"
   "$here/../utils/utt2spk_to_spk2utt.pl" "$d/utt2spk" | sort > "$d/spk2utt"
-  while read -r utt path; do echo "$utt $(soxi -D "$path")"; done < "$d/wav.scp" > "$d/utt2dur"
+  awk '{ print $2 }' "$d/wav.scp" | xargs soxi -D | paste -d ' ' <(awk '{ print $1 }' "$d/wav.scp") - > "$d/utt2dur"
   : > "$d/phones.ctm"
   for spk in $(cat "$plan/$set.spk"); do
     j="$(grep -n -x -F "$spk" "$plan/speaker_list" | cut -d: -f1)"
