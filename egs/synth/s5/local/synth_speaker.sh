@@ -18,8 +18,9 @@ if [ $# -ne 4 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
 plan="$1"; spk="$2"; wavdir="$3"; out="$4"
 err() { echo "synth_speaker.sh: $*" >&2; exit 1; }
 # A number is a line of speakers.txt (so that run.pl's JOB can name one).
-read -r spk engine voice _ _ _ _ < <(awk -v s="$spk" '$1 == s || NR "" == s' "$plan/speakers.txt") ||
+read -r name engine voice _ _ _ _ < <(awk -v s="$spk" '$1 == s || NR "" == s' "$plan/speakers.txt") ||
   err "speaker $spk is not in $plan/speakers.txt"
+spk="$name"
 mkdir -p "$wavdir/16k" "$(dirname "$out")"
 if "$audio_48k"; then mkdir -p "$wavdir/48k"; fi
 tmp="$(mktemp -d)"
