@@ -16,8 +16,10 @@ text_files="/usr/share/games/fortunes/fortunes /usr/share/games/fortunes/literat
 usage="Usage: local/make_corpus.sh [options] <corpus-dir> <data-dir>
 Writes audio to <corpus-dir>/wav/16k (and 48k), and Kaldi data directories
 <data-dir>/{train,dev,test} (wav.scp text utt2spk spk2utt spk2gender utt2dur,
-and phones.ctm: '<utt> 1 <start> <dur> <ARPAbet phone>' covering each
-utterance), plus <data-dir>/{train,dev,test}_48k with --audio-48k true.
+phones.ctm: '<utt> 1 <start> <dur> <ARPAbet phone>' covering each utterance,
+and phone_frames.ark: a text archive of phone ids (<data-dir>/phones.txt) per
+10 ms frame, frames as Kaldi's features count them: 25 ms windows, snip-edges),
+plus <data-dir>/{train,dev,test}_48k with --audio-48k true.
 Every 10th speaker (from the 2nd) is a test voice, every 10th (from the
 3rd) a dev voice: no voice is in two sets.
 Options:
@@ -61,6 +63,11 @@ $cmd --max-jobs-run "$nj" JOB=1:"$num_speakers" "$corpus/log/synth.JOB.log" \
 elapsed="$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')"
 
 wav16="$(cd "$corpus/wav/16k" && pwd)"
+# Phone ids for the frame archives: <eps> 0, SIL 1, the 39 ARPAbet phones 2..40.
+mkdir -p "$data"
+cat "$here/espeak_to_arpabet.txt" "$here/flite_to_arpabet.txt" | sed 's/\(^\|\s\)#\s.*//' |
+  awk '!/^#/ && NF > 1 { for (i = 2; i <= NF; i++) if ($i != "-" && $i != "SIL") print $i }' | sort -u |
+  awk 'BEGIN { print "<eps> 0"; print "SIL 1" } { print $1, NR + 1 }' > "$data/phones.txt"
 for set in train dev test; do
   d="$data/$set"
   awk -v s="$set" '$5 == s { print $1 }' "$plan/speakers.txt" > "$plan/$set.spk"
@@ -80,12 +87,13 @@ for set in train dev test; do
     "$here/timings_to_ctm.pl" "$here/${engine}_to_arpabet.txt" < "$corpus/timings/$j.txt" >> "$d/phones.ctm"
   done
   sort -k1,1 -s "$d/phones.ctm" -o "$d/phones.ctm"
+  "$here/ctm_to_phone_frames.pl" "$data/phones.txt" "$d/utt2dur" "$d/phones.ctm" > "$d/phone_frames.ark"
   "$here/../utils/validate_data_dir.sh" "$d"
   if "$audio_48k"; then
     "$here/../utils/copy_data_dir.sh" "$d" "${d}_48k" 2> /dev/null
     wav48="$(cd "$corpus/wav/48k" && pwd)"
     awk -v w="$wav48" '{ print $1, w "/" $1 ".wav" }' "$d/wav.scp" > "${d}_48k/wav.scp"
-    cp "$d/phones.ctm" "${d}_48k/"
+    cp "$d/phones.ctm" "$d/phone_frames.ark" "${d}_48k/"
   fi
 done
 total="$(for set in train dev test; do if [ -f "$data/$set/utt2dur" ]; then cat "$data/$set/utt2dur"; fi; done |
