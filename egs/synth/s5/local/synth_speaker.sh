@@ -40,9 +40,12 @@ else
     text="$(printf '%s' "$words" | tr 'A-Z' 'a-z')"
     flite -voice "$voice" --setf duration_stretch="$rate" --setf int_f0_target_mean="$pitch" \
       -t "$text" -psdur -o "$tmp/$utt.wav" > "$tmp/ps" || err "flite failed on $utt"
-    # -psdur prints "phone:end-time" pairs; each phone starts where the one before ended.
-    tr ' ' '\n' < "$tmp/ps" | awk -v u="$utt" -F: 'NF == 2 { ph[++n] = $1; e[n] = $2 }
-      END { printf "%s %s", u, e[n]; s = 0; for (i = 1; i <= n; i++) { printf " %s %s", ph[i], s; s = e[i] } print "" }' >> "$tmp/timings"
+    # -psdur prints "phone:end-time" pairs; each phone starts where the one
+    # before ended. The diphone voice (kal16) stops its audio halfway through
+    # the final pause, so the last phone ends where the audio does.
+    tr ' ' '\n' < "$tmp/ps" | awk -v u="$utt" -v len="$(soxi -D "$tmp/$utt.wav")" -F: 'NF == 2 { ph[++n] = $1; e[n] = $2 }
+      END { end = (e[n] > len) ? len : e[n]; printf "%s %s", u, end
+            s = 0; for (i = 1; i <= n; i++) { printf " %s %s", ph[i], s; s = e[i] } print "" }' >> "$tmp/timings"
   done < "$tmp/utts"
 fi
 
