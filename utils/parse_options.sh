@@ -1,4 +1,5 @@
 # utils/parse_options.sh: command-line options for lipkit shell scripts.
+# shellcheck shell=bash
 #
 # Source it after declaring the script's options with their defaults and a
 # `usage` string:

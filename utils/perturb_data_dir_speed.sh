@@ -15,8 +15,9 @@ if [ $# -ne 3 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
 factor="$1"; src="$2"; dest="$3"
 export LC_ALL=C
 err() { echo "perturb_data_dir_speed.sh: $*" >&2; exit 1; }
-[[ "$factor" =~ ^[0-9]*\.?[0-9]+$ ]] && awk -v f="$factor" 'BEGIN { exit !(f > 0) }' ||
+if ! [[ "$factor" =~ ^[0-9]*\.?[0-9]+$ ]] || ! awk -v f="$factor" 'BEGIN { exit !(f > 0) }'; then
   err "<factor> must be a positive number, got '$factor'"
+fi
 [ -f "$src/wav.scp" ] || err "$src/wav.scp not found"
 p="sp$factor-"
 "$here/copy_data_dir.sh" --utt-prefix "$p" --spk-prefix "$p" "$src" "$dest"

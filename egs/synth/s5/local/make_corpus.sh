@@ -81,11 +81,11 @@ for set in train dev test; do
   "$here/../utils/utt2spk_to_spk2utt.pl" "$d/utt2spk" | sort > "$d/spk2utt"
   awk '{ print $2 }' "$d/wav.scp" | xargs soxi -D | paste -d ' ' <(awk '{ print $1 }' "$d/wav.scp") - > "$d/utt2dur"
   : > "$d/phones.ctm"
-  for spk in $(cat "$plan/$set.spk"); do
+  while read -r spk; do
     j="$(grep -n -x -F "$spk" "$plan/speaker_list" | cut -d: -f1)"
     engine="$(awk -v s="$spk" '$1 == s { print $2 }' "$plan/speakers.txt")"
     "$here/timings_to_ctm.pl" "$here/${engine}_to_arpabet.txt" < "$corpus/timings/$j.txt" >> "$d/phones.ctm"
-  done
+  done < "$plan/$set.spk"
   sort -k1,1 -s "$d/phones.ctm" -o "$d/phones.ctm"
   "$here/ctm_to_phone_frames.pl" "$data/phones.txt" "$d/utt2dur" "$d/phones.ctm" > "$d/phone_frames.ark"
   "$here/../utils/validate_data_dir.sh" "$d"
