@@ -46,7 +46,7 @@ int OnSynth(short *wav, int num_samples, espeak_EVENT *ev) {
 }  // namespace
 
 void EspeakSynthOptions::Register(OptionsItf *opts) {
-  opts->Register("voice", &voice, "espeak-ng voice, optionally with a variant (en-gb+f2)");
+  opts->Register("voice", &voice, "espeak-ng voice, optionally with a variant: en-us+m3, en+f2 (en is British English)");
   opts->Register("rate", &rate, "speaking rate in words per minute, 80..450");
   opts->Register("pitch", &pitch, "base pitch, 0..99");
   opts->Register("pitch-range", &pitch_range, "intonation range, 0..99");

@@ -18,7 +18,7 @@ struct PhonemeEvent {
 };
 
 struct EspeakSynthOptions {
-  std::string voice = "en-us";  // voice name, with a variant: "en-gb+f2"
+  std::string voice = "en-us";  // voice name, with a variant: "en+f2" ("en" is British English)
   int32 rate = 175;             // words per minute (espeak-ng: 80..450)
   int32 pitch = 50;             // base pitch, 0..99
   int32 pitch_range = 50;       // intonation range, 0..99

@@ -18,7 +18,7 @@ int main(int argc, char *argv[]) {
         "pairs (espeak-ng mnemonics; pauses start with '_').\n"
         "Input lines: <utt> <rate-wpm> <pitch 0..99> <text...>; rate or pitch '-' means the option.\n"
         "Usage: espeak-synth [options] <text-list-rxfilename> <raw-dir>\n"
-        "e.g.: echo 'u1 - - hello world' | espeak-synth --voice=en-gb+f2 - /tmp > timings.txt\n";
+        "e.g.: echo 'u1 - - hello world' | espeak-synth --voice=en+f2 - /tmp > timings.txt\n";
     ParseOptions po(usage);
     EspeakSynthOptions opts;
     opts.Register(&po);
