@@ -46,7 +46,9 @@ TEST(BscError, SubsetAndErrors) {
   MatrixF r = MatrixF::Zero(4, 3), h = MatrixF::Zero(5, 3);
   h.col(1).setConstant(1.0f);  // not scored
   h(0, 0) = 0.4f;
-  EXPECT_EQ(acc.Accumulate(r, h, 1), 4);  // lengths within tolerance
+  double utt_mae = -1;
+  EXPECT_EQ(acc.Accumulate(r, h, 1, &utt_mae), 4);  // lengths within tolerance
+  EXPECT_NEAR(utt_mae, 0.4 / 8, 1e-7);
   EXPECT_NEAR(acc.OverallMae(), 0.4 / 8, 1e-7);
   EXPECT_THROW(acc.Accumulate(r, MatrixF::Zero(6, 3), 1), Error);
   EXPECT_THROW(acc.Accumulate(r, MatrixF::Zero(4, 2), 1), Error);

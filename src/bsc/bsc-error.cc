@@ -25,7 +25,8 @@ BscErrorAccumulator::BscErrorAccumulator(
 }
 
 int64 BscErrorAccumulator::Accumulate(const MatrixF &ref, const MatrixF &hyp,
-                                      int32 length_tolerance) {
+                                      int32 length_tolerance,
+                                      double *utt_mae) {
   if (ref.cols() != ref_dim_)
     LK_ERR << "reference has " << ref.cols() << " columns, expected "
            << ref_dim_ << " (one per name)";
@@ -49,8 +50,16 @@ int64 BscErrorAccumulator::Accumulate(const MatrixF &ref, const MatrixF &hyp,
       sums[k] += std::fabs(static_cast<double>(r) - static_cast<double>(h));
     }
   }
-  for (size_t k = 0; k < names_.size(); ++k) sum_abs_[k] += sums[k];
+  double total = 0.0;
+  for (size_t k = 0; k < names_.size(); ++k) {
+    sum_abs_[k] += sums[k];
+    total += sums[k];
+  }
   num_frames_ += n;
+  if (utt_mae)
+    *utt_mae = (n > 0 && !names_.empty())
+                   ? total / (static_cast<double>(n) * names_.size())
+                   : 0.0;
   return n;
 }
 

@@ -29,9 +29,10 @@ class BscErrorAccumulator {
   /// Adds one utterance.  Both matrices must have the column counts of their
   /// names; if the frame counts differ by at most `length_tolerance` the
   /// shorter length is scored, otherwise it throws (and adds nothing).
-  /// Throws on NaN.  Returns the number of frames scored.
+  /// Throws on NaN.  Returns the number of frames scored; `utt_mae`, if
+  /// given, gets this utterance's MAE over its frames and scored columns.
   int64 Accumulate(const MatrixF &ref, const MatrixF &hyp,
-                   int32 length_tolerance);
+                   int32 length_tolerance, double *utt_mae = nullptr);
 
   int64 NumFrames() const { return num_frames_; }
   int32 NumScored() const { return static_cast<int32>(names_.size()); }

@@ -19,7 +19,9 @@ int main(int argc, char *argv[]) {
         "by name, so 32 predicted shapes can be scored against 51-shape\n"
         "ground truth; --subset limits the score to some names.  Keys are\n"
         "those of the prediction archive; one missing from the reference is\n"
-        "warned about and counted.  Prints the table to stdout.\n"
+        "warned about and counted.  Prints the table to stdout; with\n"
+        "--per-utt-wspecifier also writes each utterance's MAE (e.g. for\n"
+        "compute-mann-whitney --column=2 on two systems' files).\n"
         "\n"
         "Usage: compute-bsc-error [options] <ref-bsc-rspecifier> "
         "<pred-bsc-rspecifier>\n"
@@ -31,6 +33,7 @@ int main(int argc, char *argv[]) {
         subset_list;
     int32 length_tolerance = 0;
     float max_fail_frac = 0.0f;
+    std::string per_utt_wspecifier;
     po.Register("names", &names_file,
                 "Names file of both archives' columns (or give --ref-names "
                 "and --pred-names)");
@@ -45,6 +48,8 @@ int main(int argc, char *argv[]) {
                 "Frame counts may differ by this much (the shorter is scored)");
     po.Register("max-fail-frac", &max_fail_frac,
                 "Exit 0 if at most this fraction of the keys failed");
+    po.Register("per-utt-wspecifier", &per_utt_wspecifier,
+                "Table to write each utterance's MAE to, e.g. ark,t:mae.txt");
     po.Read(argc, argv);
     if (po.NumArgs() != 2) {
       po.PrintUsage();
@@ -66,6 +71,9 @@ int main(int argc, char *argv[]) {
 
     RandomAccessBaseFloatMatrixReader ref_reader(po.GetArg(1));
     SequentialBaseFloatMatrixReader pred_reader(po.GetArg(2));
+    DoubleWriter per_utt_writer;
+    if (!per_utt_wspecifier.empty() && !per_utt_writer.Open(per_utt_wspecifier))
+      LK_ERR << "cannot open --per-utt-wspecifier=" << per_utt_wspecifier;
     int64 num_done = 0, num_missing = 0, num_fail = 0;
     for (; !pred_reader.Done(); pred_reader.Next()) {
       const std::string &key = pred_reader.Key();
@@ -75,18 +83,21 @@ int main(int argc, char *argv[]) {
         ++num_missing;
         continue;
       }
+      double utt_mae = 0.0;
       try {
         acc.Accumulate(ref_reader.Value(key), pred_reader.Value(),
-                       length_tolerance);
+                       length_tolerance, &utt_mae);
       } catch (const Error &e) {
         LK_WARN << "Key '" << key << "': " << e.what();
         ++num_fail;
         continue;
       }
+      if (per_utt_writer.IsOpen()) per_utt_writer.Write(key, utt_mae);
       ++num_done;
     }
     bool ok = pred_reader.Close();
     ok = ref_reader.Close() && ok;
+    if (per_utt_writer.IsOpen()) ok = per_utt_writer.Close() && ok;
     if (num_done == 0) LK_ERR << "No utterance scored";
     acc.PrintTable(std::cout);
     std::cout.flush();

@@ -19,7 +19,8 @@ int main(int argc, char *argv[]) {
         "and there are no ties, otherwise from the normal approximation with\n"
         "tie-corrected variance and continuity correction (see --method).\n"
         "The samples are two text files of numbers, or, with --columns=a,b,\n"
-        "two columns of one file (a field NA is a missing value).  Prints\n"
+        "two columns of one file (a field NA is a missing value); --column=2\n"
+        "reads per-utterance tables such as compute-bsc-error writes.  Prints\n"
         "n1, n2, U1 (first sample), U2, U1/(n1*n2), method, z and p-value.\n"
         "\n"
         "Usage: compute-mann-whitney [options] <sample1-rxfilename> "
@@ -30,9 +31,13 @@ int main(int argc, char *argv[]) {
     ParseOptions po(usage);
     MannWhitneyOptions opts;
     std::string columns;
+    int32 column = 0;
     opts.Register(&po);
     po.Register("columns", &columns,
                 "Two 1-based column numbers 'a,b' of a single input file");
+    po.Register("column", &column,
+                "With two files: read this 1-based column of each (0: every "
+                "number in the file)");
     po.Read(argc, argv);
     int32 want_args = columns.empty() ? 2 : 1;
     if (po.NumArgs() != want_args) {
@@ -40,10 +45,12 @@ int main(int argc, char *argv[]) {
       return 1;
     }
     opts.Validate();
+    if (!columns.empty() && column != 0)
+      LK_ERR << "give --columns (one file) or --column (two files), not both";
     std::vector<double> x, y;
     if (columns.empty()) {
-      x = ReadSample(po.GetArg(1), 0);
-      y = ReadSample(po.GetArg(2), 0);
+      x = ReadSample(po.GetArg(1), column);
+      y = ReadSample(po.GetArg(2), column);
     } else {
       std::vector<std::string> f;
       SplitStringToVector(columns, ",", false, &f);
