@@ -17,16 +17,15 @@ BscErrorAccumulator::BscErrorAccumulator(
     : names_(score_names.empty() ? hyp_names.Names() : score_names),
       ref_dim_(ref_names.Dim()),
       hyp_dim_(hyp_names.Dim()) {
-  ref_cols_ = ref_names.Indices(names_, "reference names (" +
-                                            ref_names.Source() + ")");
-  hyp_cols_ = hyp_names.Indices(names_, "prediction names (" +
-                                            hyp_names.Source() + ")");
+  ref_cols_ =
+      ref_names.Indices(names_, "reference names (" + ref_names.Source() + ")");
+  hyp_cols_ = hyp_names.Indices(
+      names_, "prediction names (" + hyp_names.Source() + ")");
   sum_abs_.assign(names_.size(), 0.0);
 }
 
 int64 BscErrorAccumulator::Accumulate(const MatrixF &ref, const MatrixF &hyp,
-                                      int32 length_tolerance,
-                                      double *utt_mae) {
+                                      int32 length_tolerance, double *utt_mae) {
   if (ref.cols() != ref_dim_)
     LK_ERR << "reference has " << ref.cols() << " columns, expected "
            << ref_dim_ << " (one per name)";
@@ -36,8 +35,9 @@ int64 BscErrorAccumulator::Accumulate(const MatrixF &ref, const MatrixF &hyp,
   if (std::llabs(static_cast<long long>(ref.rows() - hyp.rows())) >
       length_tolerance)
     LK_ERR << "reference has " << ref.rows() << " frames, prediction "
-           << hyp.rows() << " (more than --length-tolerance="
-           << length_tolerance << " apart)";
+           << hyp.rows()
+           << " (more than --length-tolerance=" << length_tolerance
+           << " apart)";
   const int64 n = std::min(ref.rows(), hyp.rows());
   std::vector<double> sums(names_.size(), 0.0);
   for (int64 t = 0; t < n; ++t) {

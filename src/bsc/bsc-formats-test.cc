@@ -100,7 +100,8 @@ TEST(LiveLinkFace, BadInputNamesFileAndLine) {
             std::string::npos);
   std::string e = ErrorOf("Timecode,BlendShapeCount,JawOpen,LipBite\n");
   EXPECT_NE(e.find("take.csv:1"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown blendshape name 'LipBite'"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown blendshape name 'LipBite'"), std::string::npos)
+      << e;
   e = ErrorOf(head + "00:00:00:02.000,2,0.1,0.2\n00:00:00:01.000,2,0.1,0.2\n");
   EXPECT_NE(e.find("take.csv:3"), std::string::npos) << e;
   EXPECT_NE(e.find("not after"), std::string::npos) << e;
@@ -136,7 +137,8 @@ TEST(LiveLinkFace, WriteThenReadGivesTheSameCurves) {
   EXPECT_TRUE(back == bsc);  // shortest round-trip text, exact frame times
   BscNames odd({"jawOpen", "lipBite"}, "odd");
   std::ostringstream os;
-  EXPECT_THROW(WriteLiveLinkCsv(MatrixF::Zero(2, 2), odd, 60, 60, 0, os), Error);
+  EXPECT_THROW(WriteLiveLinkCsv(MatrixF::Zero(2, 2), odd, 60, 60, 0, os),
+               Error);
 }
 
 TEST(BscFormats, PlainCsvAndJson) {

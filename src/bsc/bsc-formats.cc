@@ -22,24 +22,67 @@ namespace lipkit {
 
 const std::vector<std::string> &LiveLinkFaceColumns() {
   // The header row of the app's CSV export, after Timecode,BlendShapeCount.
-  static const std::vector<std::string> kColumns = {
-      "EyeBlinkLeft", "EyeLookDownLeft", "EyeLookInLeft", "EyeLookOutLeft",
-      "EyeLookUpLeft", "EyeSquintLeft", "EyeWideLeft", "EyeBlinkRight",
-      "EyeLookDownRight", "EyeLookInRight", "EyeLookOutRight",
-      "EyeLookUpRight", "EyeSquintRight", "EyeWideRight", "JawForward",
-      "JawRight", "JawLeft", "JawOpen", "MouthClose", "MouthFunnel",
-      "MouthPucker", "MouthRight", "MouthLeft", "MouthSmileLeft",
-      "MouthSmileRight", "MouthFrownLeft", "MouthFrownRight",
-      "MouthDimpleLeft", "MouthDimpleRight", "MouthStretchLeft",
-      "MouthStretchRight", "MouthRollLower", "MouthRollUpper",
-      "MouthShrugLower", "MouthShrugUpper", "MouthPressLeft",
-      "MouthPressRight", "MouthLowerDownLeft", "MouthLowerDownRight",
-      "MouthUpperUpLeft", "MouthUpperUpRight", "BrowDownLeft",
-      "BrowDownRight", "BrowInnerUp", "BrowOuterUpLeft", "BrowOuterUpRight",
-      "CheekPuff", "CheekSquintLeft", "CheekSquintRight", "NoseSneerLeft",
-      "NoseSneerRight", "TongueOut", "HeadYaw", "HeadPitch", "HeadRoll",
-      "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll", "RightEyeYaw",
-      "RightEyePitch", "RightEyeRoll"};
+  static const std::vector<std::string> kColumns = {"EyeBlinkLeft",
+                                                    "EyeLookDownLeft",
+                                                    "EyeLookInLeft",
+                                                    "EyeLookOutLeft",
+                                                    "EyeLookUpLeft",
+                                                    "EyeSquintLeft",
+                                                    "EyeWideLeft",
+                                                    "EyeBlinkRight",
+                                                    "EyeLookDownRight",
+                                                    "EyeLookInRight",
+                                                    "EyeLookOutRight",
+                                                    "EyeLookUpRight",
+                                                    "EyeSquintRight",
+                                                    "EyeWideRight",
+                                                    "JawForward",
+                                                    "JawRight",
+                                                    "JawLeft",
+                                                    "JawOpen",
+                                                    "MouthClose",
+                                                    "MouthFunnel",
+                                                    "MouthPucker",
+                                                    "MouthRight",
+                                                    "MouthLeft",
+                                                    "MouthSmileLeft",
+                                                    "MouthSmileRight",
+                                                    "MouthFrownLeft",
+                                                    "MouthFrownRight",
+                                                    "MouthDimpleLeft",
+                                                    "MouthDimpleRight",
+                                                    "MouthStretchLeft",
+                                                    "MouthStretchRight",
+                                                    "MouthRollLower",
+                                                    "MouthRollUpper",
+                                                    "MouthShrugLower",
+                                                    "MouthShrugUpper",
+                                                    "MouthPressLeft",
+                                                    "MouthPressRight",
+                                                    "MouthLowerDownLeft",
+                                                    "MouthLowerDownRight",
+                                                    "MouthUpperUpLeft",
+                                                    "MouthUpperUpRight",
+                                                    "BrowDownLeft",
+                                                    "BrowDownRight",
+                                                    "BrowInnerUp",
+                                                    "BrowOuterUpLeft",
+                                                    "BrowOuterUpRight",
+                                                    "CheekPuff",
+                                                    "CheekSquintLeft",
+                                                    "CheekSquintRight",
+                                                    "NoseSneerLeft",
+                                                    "NoseSneerRight",
+                                                    "TongueOut",
+                                                    "HeadYaw",
+                                                    "HeadPitch",
+                                                    "HeadRoll",
+                                                    "LeftEyeYaw",
+                                                    "LeftEyePitch",
+                                                    "LeftEyeRoll",
+                                                    "RightEyeYaw",
+                                                    "RightEyePitch",
+                                                    "RightEyeRoll"};
   return kColumns;
 }
 
@@ -84,9 +127,10 @@ bool ParseLiveLinkTimecode(const std::string &timecode, double timecode_rate,
   int64 h, m, s;
   double frames;
   if (!ConvertStringToInteger(f[0], &h) || !ConvertStringToInteger(f[1], &m) ||
-      !ConvertStringToInteger(f[2], &s) || !ConvertStringToReal(f[3], &frames) ||
-      h < 0 || m < 0 || m >= 60 || s < 0 || s >= 60 || !(frames >= 0) ||
-      !std::isfinite(frames) || f[3].find_first_not_of("0123456789.") != std::string::npos) {
+      !ConvertStringToInteger(f[2], &s) ||
+      !ConvertStringToReal(f[3], &frames) || h < 0 || m < 0 || m >= 60 ||
+      s < 0 || s >= 60 || !(frames >= 0) || !std::isfinite(frames) ||
+      f[3].find_first_not_of("0123456789.") != std::string::npos) {
     *why = "expected a timecode HH:MM:SS:FF.fff, got '" + timecode + "'";
     return false;
   }
@@ -179,13 +223,15 @@ void ReadLiveLinkCsv(std::istream &is, const std::string &source,
 
 void ResampleLinear(const std::vector<double> &times, const MatrixF &values,
                     double frame_rate, MatrixF *out) {
-  LK_ASSERT(!times.empty() && static_cast<int64>(times.size()) == values.rows());
+  LK_ASSERT(!times.empty() &&
+            static_cast<int64>(times.size()) == values.rows());
   LK_ASSERT(frame_rate > 0);
   const double t0 = times.front();
   // The small slack keeps a last sample that sits on a frame time (up to
   // rounding of the timecode) as a frame.
   int64 num_out =
-      static_cast<int64>(std::floor((times.back() - t0) * frame_rate + 1e-6)) + 1;
+      static_cast<int64>(std::floor((times.back() - t0) * frame_rate + 1e-6)) +
+      1;
   out->resize(num_out, values.cols());
   size_t i = 0;
   for (int64 k = 0; k < num_out; ++k) {
@@ -258,8 +304,10 @@ void WriteLiveLinkCsv(const MatrixF &bsc, const BscNames &names,
        << ',' << count;
     for (size_t k = 0; k < cols.size(); ++k) {
       os << ',';
-      if (src[k] >= 0) os << FloatToShortestString(bsc(t, src[k]));
-      else os << '0';
+      if (src[k] >= 0)
+        os << FloatToShortestString(bsc(t, src[k]));
+      else
+        os << '0';
     }
     os << '\n';
   }
@@ -300,7 +348,8 @@ void WriteBscJson(const std::string &key, const MatrixF &bsc,
     // Via the shortest decimal so that 0.1f is written 0.1, not
     // 0.10000000149011612 (the double nearest the float).
     for (int64 c = 0; c < bsc.cols(); ++c)
-      row.push_back(std::strtod(FloatToShortestString(bsc(t, c)).c_str(), nullptr));
+      row.push_back(
+          std::strtod(FloatToShortestString(bsc(t, c)).c_str(), nullptr));
     frames.push_back(std::move(row));
   }
   j["frames"] = std::move(frames);

@@ -33,8 +33,8 @@ TEST(BscNames, ShippedFilesHaveArkitNamesInOrder) {
 }
 
 TEST(BscNames, ParsesCommentsAndBlankLines) {
-  BscNames n = BscNames::Parse("# header\n\njawOpen  # the jaw\n mouthClose\n",
-                               "test");
+  BscNames n =
+      BscNames::Parse("# header\n\njawOpen  # the jaw\n mouthClose\n", "test");
   ASSERT_EQ(n.Dim(), 2);
   EXPECT_EQ(n.Name(1), "mouthClose");
   EXPECT_EQ(n.Index("mouthClose"), 1);
@@ -72,9 +72,9 @@ TEST(BscNames, UnknownNameErrorSuggestsCase) {
     std::string msg = e.what();
     EXPECT_NE(msg.find("--extra-scale-names"), std::string::npos) << msg;
     EXPECT_NE(msg.find("unknown blendshape name 'MouthPucker'"),
-              std::string::npos) << msg;
-    EXPECT_NE(msg.find("did you mean 'mouthPucker'"), std::string::npos)
+              std::string::npos)
         << msg;
+    EXPECT_NE(msg.find("did you mean 'mouthPucker'"), std::string::npos) << msg;
     EXPECT_NE(msg.find("names.txt"), std::string::npos) << msg;
   }
 }

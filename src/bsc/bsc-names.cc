@@ -40,8 +40,8 @@ BscNames::BscNames(const std::vector<std::string> &names,
              << "' (names are single tokens without ',' or '\"')";
     auto it = index_.find(n);
     if (it != index_.end())
-      LK_ERR << source << ": duplicate blendshape name '" << n
-             << "' (entries " << it->second + 1 << " and " << j + 1 << ")";
+      LK_ERR << source << ": duplicate blendshape name '" << n << "' (entries "
+             << it->second + 1 << " and " << j + 1 << ")";
     std::string lower = AsciiLower(n);
     auto lt = index_lower_.find(lower);
     if (lt != index_lower_.end())
@@ -114,8 +114,8 @@ std::vector<int32> BscNames::Indices(const std::vector<std::string> &names,
   std::vector<int32> out;
   std::map<std::string, bool> seen;
   for (const std::string &n : names) {
-    if (seen.count(n)) LK_ERR << what << ": blendshape name '" << n
-                              << "' given twice";
+    if (seen.count(n))
+      LK_ERR << what << ": blendshape name '" << n << "' given twice";
     seen[n] = true;
     out.push_back(IndexOrError(n, what));
   }

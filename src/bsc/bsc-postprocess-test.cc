@@ -198,8 +198,7 @@ TEST(BscPostprocess, OnlineEqualsOfflineExactly) {
       MatrixF online = RunOnline(opts, scales, in, &rng, &max_lag);
       EXPECT_TRUE(online == offline)
           << "median " << o.median << " bias " << o.bias << " avg " << o.avg
-          << " len " << len << " max diff "
-          << MaxAbsDiff(online, offline);
+          << " len " << len << " max diff " << MaxAbsDiff(online, offline);
       OnlineBscPostprocessor pp(opts, scales);
       EXPECT_EQ(pp.Delay(), o.want_delay);
       if (len > o.want_delay) {

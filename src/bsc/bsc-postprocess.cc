@@ -40,7 +40,8 @@ void BscPostprocessOptions::Register(OptionsItf *opts) {
   opts->Register("scales-file", &scales_file,
                  "Optional file of 'name factor' lines: further per-"
                  "coefficient factors (they multiply the others)");
-  opts->Register("clamp", &clamp, "Clamp the output to [--clamp-min, --clamp-max]");
+  opts->Register("clamp", &clamp,
+                 "Clamp the output to [--clamp-min, --clamp-max]");
   opts->Register("clamp-min", &clamp_min, "Lower clamp bound");
   opts->Register("clamp-max", &clamp_max, "Upper clamp bound");
 }
@@ -52,8 +53,7 @@ void BscPostprocessOptions::Validate() const {
   if (bias_window < 0)
     LK_ERR << "--bias-window must be >= 0, got " << bias_window;
   if (bias_average_window < 0)
-    LK_ERR << "--bias-average-window must be >= 0, got "
-           << bias_average_window;
+    LK_ERR << "--bias-average-window must be >= 0, got " << bias_average_window;
   if (!std::isfinite(global_scale) || !std::isfinite(extra_scale))
     LK_ERR << "--global-scale and --extra-scale must be finite";
   if (clamp && !(clamp_min <= clamp_max))
@@ -69,8 +69,8 @@ std::string BscPostprocessOptions::ToString() const {
      << " --global-scale=" << global_scale << " --extra-scale=" << extra_scale
      << " --extra-scale-names=" << extra_scale_names
      << " --scales-file=" << scales_file
-     << " --clamp=" << (clamp ? "true" : "false") << " --clamp-min=" << clamp_min
-     << " --clamp-max=" << clamp_max;
+     << " --clamp=" << (clamp ? "true" : "false")
+     << " --clamp-min=" << clamp_min << " --clamp-max=" << clamp_max;
   return os.str();
 }
 
@@ -97,8 +97,8 @@ VectorD ComputeBscScales(const BscPostprocessOptions &opts,
       if (f.size() != 2 || !ConvertStringToReal(f[1], &factor) ||
           !std::isfinite(factor))
         LK_ERR << where << ":" << line_no
-               << ": expected 'name factor' with a finite factor, got '"
-               << line << "'";
+               << ": expected 'name factor' with a finite factor, got '" << line
+               << "'";
       if (seen.count(f[0]))
         LK_ERR << where << ":" << line_no << ": '" << f[0]
                << "' already given on line " << seen[f[0]];
@@ -129,19 +129,17 @@ WindowExtent TrailingWindow(int32 length) {
 
 namespace {
 
-enum FilterKind { kMedian, kMinimum, kMean };
-
 // The value of one filter over one window (`vals` may be reordered).
-float WindowValue(FilterKind kind, std::vector<float> *vals) {
+float WindowValue(MovingFilterKind kind, std::vector<float> *vals) {
   switch (kind) {
-    case kMedian: {
+    case MovingFilterKind::kMedian: {
       auto mid = vals->begin() + vals->size() / 2;
       std::nth_element(vals->begin(), mid, vals->end());
       return *mid;
     }
-    case kMinimum:
+    case MovingFilterKind::kMinimum:
       return *std::min_element(vals->begin(), vals->end());
-    case kMean: {
+    case MovingFilterKind::kMean: {
       double sum = 0.0;  // in window order, the same in both code paths
       for (float v : *vals) sum += v;
       return static_cast<float>(sum / static_cast<double>(vals->size()));
@@ -158,7 +156,7 @@ float Finalise(float smoothed, float bias, double scale,
   return v;
 }
 
-void MovingFilter(FilterKind kind, const MatrixF &in, WindowExtent extent,
+void MovingFilter(MovingFilterKind kind, const MatrixF &in, WindowExtent extent,
                   MatrixF *out) {
   LK_ASSERT(out != &in);
   const int64 num_frames = in.rows();
@@ -185,21 +183,21 @@ void CheckFinite(const float *data, int64 n) {
 }  // namespace
 
 void MovingMedian(const MatrixF &in, WindowExtent extent, MatrixF *out) {
-  MovingFilter(kMedian, in, extent, out);
+  MovingFilter(MovingFilterKind::kMedian, in, extent, out);
 }
 void MovingMinimum(const MatrixF &in, WindowExtent extent, MatrixF *out) {
-  MovingFilter(kMinimum, in, extent, out);
+  MovingFilter(MovingFilterKind::kMinimum, in, extent, out);
 }
 void MovingMean(const MatrixF &in, WindowExtent extent, MatrixF *out) {
-  MovingFilter(kMean, in, extent, out);
+  MovingFilter(MovingFilterKind::kMean, in, extent, out);
 }
 
 void PostprocessBsc(const BscPostprocessOptions &opts, const VectorD &scales,
                     const MatrixF &in, MatrixF *out) {
   opts.Validate();
   if (scales.size() != in.cols())
-    LK_ERR << "BSC matrix has " << in.cols() << " columns but "
-           << scales.size() << " scale factors (names) were given";
+    LK_ERR << "BSC matrix has " << in.cols() << " columns but " << scales.size()
+           << " scale factors (names) were given";
   CheckFinite(in.data(), in.size());
   MatrixF smoothed;
   MovingMedian(in, CenteredWindow(opts.median_window), &smoothed);
@@ -250,13 +248,11 @@ void OnlineBscPostprocessor::Stage::Reset() {
 }
 
 void OnlineBscPostprocessor::Stage::Emit(std::deque<VectorF> *out) {
-  FilterKind kind = kind_ == kMedian    ? lipkit::kMedian
-                    : kind_ == kMinimum ? lipkit::kMinimum
-                                        : lipkit::kMean;
   std::vector<float> vals(extent_.back + extent_.ahead + 1);
   // Frame t is due once frame t + ahead exists, or when the input ended
   // (then indices past the end read the last frame, as offline).
-  while (num_out_ < num_in_ && (finished_ || num_out_ + extent_.ahead < num_in_)) {
+  while (num_out_ < num_in_ &&
+         (finished_ || num_out_ + extent_.ahead < num_in_)) {
     const int64 t = num_out_;
     const int64 dim = buf_.front().size();
     VectorF o(dim);
@@ -266,7 +262,7 @@ void OnlineBscPostprocessor::Stage::Emit(std::deque<VectorF> *out) {
         s = std::min(std::max<int64>(s, 0), num_in_ - 1);
         vals[k] = buf_[s - first_](j);
       }
-      o(j) = WindowValue(kind, &vals);
+      o(j) = WindowValue(kind_, &vals);
     }
     out->push_back(std::move(o));
     ++num_out_;
@@ -282,11 +278,13 @@ OnlineBscPostprocessor::OnlineBscPostprocessor(
     const BscPostprocessOptions &opts, const VectorD &scales)
     : opts_(opts),
       scales_(scales),
-      median_(Stage::kMedian, CenteredWindow(std::max(opts.median_window, 1))),
-      minimum_(Stage::kMinimum,
-               opts.bias_centered ? CenteredWindow(std::max(opts.bias_window, 1))
-                                  : TrailingWindow(std::max(opts.bias_window, 1))),
-      mean_(Stage::kMean,
+      median_(MovingFilterKind::kMedian,
+              CenteredWindow(std::max(opts.median_window, 1))),
+      minimum_(MovingFilterKind::kMinimum,
+               opts.bias_centered
+                   ? CenteredWindow(std::max(opts.bias_window, 1))
+                   : TrailingWindow(std::max(opts.bias_window, 1))),
+      mean_(MovingFilterKind::kMean,
             opts.bias_centered
                 ? CenteredWindow(std::max(opts.bias_average_window, 1))
                 : TrailingWindow(std::max(opts.bias_average_window, 1))) {
@@ -345,8 +343,8 @@ void OnlineBscPostprocessor::Combine() {
     const VectorF &m = smoothed_.front();
     VectorF o(m.size());
     for (int64 j = 0; j < m.size(); ++j)
-      o(j) = Finalise(m(j), use_bias ? bias_.front()(j) : 0.0f, scales_(j),
-                      opts_);
+      o(j) =
+          Finalise(m(j), use_bias ? bias_.front()(j) : 0.0f, scales_(j), opts_);
     ready_.push_back(std::move(o));
     smoothed_.pop_front();
     if (use_bias) bias_.pop_front();

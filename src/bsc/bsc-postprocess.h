@@ -49,14 +49,14 @@
 namespace lipkit {
 
 struct BscPostprocessOptions {
-  int32 median_window = 5;        ///< frames, odd; 1 turns smoothing off
-  int32 bias_window = 60;         ///< frames of the moving minimum; 0: off
-  int32 bias_average_window = 60; ///< frames; 1: no averaging; 0: utterance
-  bool bias_centered = true;      ///< false: windows end at the current frame
+  int32 median_window = 5;         ///< frames, odd; 1 turns smoothing off
+  int32 bias_window = 60;          ///< frames of the moving minimum; 0: off
+  int32 bias_average_window = 60;  ///< frames; 1: no averaging; 0: utterance
+  bool bias_centered = true;       ///< false: windows end at the current frame
   float global_scale = 1.5f;
   float extra_scale = 2.5f;
   std::string extra_scale_names = "mouthPucker,mouthFunnel";
-  std::string scales_file;        ///< lines "name factor"; multiplies
+  std::string scales_file;  ///< lines "name factor"; multiplies
   bool clamp = true;
   float clamp_min = 0.0f, clamp_max = 1.0f;
 
@@ -70,6 +70,9 @@ struct BscPostprocessOptions {
 /// given in scales_file (if any).  Throws on names not in `names`.
 VectorD ComputeBscScales(const BscPostprocessOptions &opts,
                          const BscNames &names);
+
+/// The moving filters of the post-processing.
+enum class MovingFilterKind { kMedian, kMinimum, kMean };
 
 /// Window extent of a moving filter: frames t-back .. t+ahead.
 struct WindowExtent {
@@ -117,15 +120,15 @@ class OnlineBscPostprocessor {
   // still need.
   class Stage {
    public:
-    enum Kind { kMedian, kMinimum, kMean };
-    Stage(Kind kind, WindowExtent extent) : kind_(kind), extent_(extent) {}
+    Stage(MovingFilterKind kind, WindowExtent extent)
+        : kind_(kind), extent_(extent) {}
     void Accept(const VectorF &frame, std::deque<VectorF> *out);
     void Finish(std::deque<VectorF> *out);
     void Reset();
 
    private:
     void Emit(std::deque<VectorF> *out);
-    Kind kind_;
+    MovingFilterKind kind_;
     WindowExtent extent_;
     std::deque<VectorF> buf_;  // frames first_ .. num_in_-1
     int64 first_ = 0, num_in_ = 0, num_out_ = 0;

@@ -31,7 +31,8 @@ TEST(MannWhitney, MatchesScipyReference) {
     std::string name, cont;
     MannWhitneyOptions opts;
     double u1, p;
-    ASSERT_TRUE(ls >> name >> opts.alternative >> opts.method >> cont >> u1 >> p)
+    ASSERT_TRUE(ls >> name >> opts.alternative >> opts.method >> cont >> u1 >>
+                p)
         << line;
     opts.use_continuity = (cont == "true");
     std::vector<double> x = ReadSample(std::string(kDir) + name + ".x", 0);
@@ -52,7 +53,7 @@ TEST(MannWhitney, AutoChoosesMethodLikeScipy) {
   MannWhitneyOptions opts;
   std::vector<double> a = {1, 2, 3, 4, 5, 6, 7, 8, 9};
   std::vector<double> b = {1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5};
-  EXPECT_TRUE(MannWhitneyU(a, b, opts).exact);   // one sample has 8
+  EXPECT_TRUE(MannWhitneyU(a, b, opts).exact);  // one sample has 8
   b.push_back(9.5);
   EXPECT_FALSE(MannWhitneyU(a, b, opts).exact);  // both have 9
   std::vector<double> c = {1, 2, 2};
@@ -73,7 +74,10 @@ TEST(MannWhitney, ExactSfMatchesEnumeration) {
         ++subsets;
         int u = 0, ys = 0;
         for (int r = 0; r < total; ++r) {
-          if (mask & (1 << r)) u += ys; else ++ys;
+          if (mask & (1 << r))
+            u += ys;
+          else
+            ++ys;
         }
         ++hist[u];
       }

@@ -52,8 +52,8 @@ double MannWhitneyExactSf(int64 k, int32 m, int32 n) {
   if (k > max_u) return 0.0;
   // The counts reach C(m+n, m); past double's range (and long before, in
   // time and memory) the normal approximation is the only sensible method.
-  double log_total = std::lgamma(m + n + 1.0) - std::lgamma(m + 1.0) -
-                     std::lgamma(n + 1.0);
+  double log_total =
+      std::lgamma(m + n + 1.0) - std::lgamma(m + 1.0) - std::lgamma(n + 1.0);
   if (log_total > 700.0 || static_cast<double>(m + 1) * (max_u + 1) > 2e8)
     LK_ERR << "samples of sizes " << m << " and " << n
            << " are too large for the exact Mann-Whitney distribution; use "
@@ -63,8 +63,8 @@ double MannWhitneyExactSf(int64 k, int32 m, int32 n) {
   // with statistic u (each first-sample value adds the number of second-
   // sample values below it).  Counts reach C(m+n, m), which double holds
   // with full relative precision for any size this test is used at.
-  std::vector<std::vector<double>> count(
-      m + 1, std::vector<double>(max_u + 1, 0.0));
+  std::vector<std::vector<double>> count(m + 1,
+                                         std::vector<double>(max_u + 1, 0.0));
   count[0][0] = 1.0;
   const int32 total = m + n;
   for (int32 r = 0; r < total; ++r) {
@@ -114,9 +114,11 @@ MannWhitneyResult MannWhitneyU(const std::vector<double> &x,
   for (double v : y) all.emplace_back(v, 1);
   for (const auto &p : all)
     if (std::isnan(p.first)) LK_ERR << "NaN in Mann-Whitney sample";
-  std::sort(all.begin(), all.end(),
-            [](const std::pair<double, int32> &a,
-               const std::pair<double, int32> &b) { return a.first < b.first; });
+  std::sort(
+      all.begin(), all.end(),
+      [](const std::pair<double, int32> &a, const std::pair<double, int32> &b) {
+        return a.first < b.first;
+      });
   // Average ranks over runs of equal values; accumulate the tie term.
   double r1 = 0.0, tie_term = 0.0;
   for (int64 i = 0; i < n;) {
@@ -132,23 +134,27 @@ MannWhitneyResult MannWhitneyU(const std::vector<double> &x,
     }
     i = j + 1;
   }
-  const double n1 = static_cast<double>(res.n1), n2 = static_cast<double>(res.n2);
+  const double n1 = static_cast<double>(res.n1),
+               n2 = static_cast<double>(res.n2);
   res.u1 = r1 - n1 * (n1 + 1) / 2;
   res.u2 = n1 * n2 - res.u1;
 
   double u, factor;
   if (opts.alternative == "greater") {
-    u = res.u1; factor = 1.0;
+    u = res.u1;
+    factor = 1.0;
   } else if (opts.alternative == "less") {
-    u = res.u2; factor = 1.0;
+    u = res.u2;
+    factor = 1.0;
   } else {
-    u = std::max(res.u1, res.u2); factor = 2.0;
+    u = std::max(res.u1, res.u2);
+    factor = 2.0;
   }
 
   std::string method = opts.method;
   if (method == "auto")
-    method = ((res.n1 > 8 && res.n2 > 8) || res.has_ties) ? "asymptotic"
-                                                          : "exact";
+    method =
+        ((res.n1 > 8 && res.n2 > 8) || res.has_ties) ? "asymptotic" : "exact";
   double p;
   if (method == "exact") {
     // As scipy, the exact distribution is that of untied data; with ties
@@ -165,7 +171,8 @@ MannWhitneyResult MannWhitneyU(const std::vector<double> &x,
     res.exact = false;
     double nn = static_cast<double>(n);
     double mu = n1 * n2 / 2;
-    double s = std::sqrt(n1 * n2 / 12 * ((nn + 1) - tie_term / (nn * (nn - 1))));
+    double s =
+        std::sqrt(n1 * n2 / 12 * ((nn + 1) - tie_term / (nn * (nn - 1))));
     double num = u - mu;
     if (opts.use_continuity) num -= 0.5;
     // 0/0 (every value equal, no continuity correction) stays NaN, as in

@@ -35,11 +35,11 @@ struct MannWhitneyOptions {
 
 struct MannWhitneyResult {
   int64 n1 = 0, n2 = 0;
-  double u1 = 0.0;   ///< U of the first sample: #pairs x > y, ties count 1/2
-  double u2 = 0.0;   ///< n1 * n2 - u1
+  double u1 = 0.0;  ///< U of the first sample: #pairs x > y, ties count 1/2
+  double u2 = 0.0;  ///< n1 * n2 - u1
   bool has_ties = false;
-  bool exact = false;   ///< which method gave p_value
-  double z = 0.0;       ///< standardised statistic (asymptotic only; else NaN)
+  bool exact = false;  ///< which method gave p_value
+  double z = 0.0;      ///< standardised statistic (asymptotic only; else NaN)
   double p_value = 1.0;
 };
 

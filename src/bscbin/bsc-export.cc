@@ -50,9 +50,11 @@ int main(int argc, char *argv[]) {
     }
     if (names_file.empty()) LK_ERR << "--names is required";
     if (format != "livelink" && format != "csv" && format != "json")
-      LK_ERR << "--format must be livelink, csv or json, got '" << format << "'";
+      LK_ERR << "--format must be livelink, csv or json, got '" << format
+             << "'";
     if (!(frame_rate > 0) || timecode_rate < 0 || start_time < 0)
-      LK_ERR << "--frame-rate must be > 0, --timecode-rate and --start-time >= 0";
+      LK_ERR
+          << "--frame-rate must be > 0, --timecode-rate and --start-time >= 0";
     if (timecode_rate == 0) timecode_rate = std::ceil(frame_rate - 1e-9);
     BscNames names = BscNames::Read(names_file);
     const std::string out_dir = po.GetArg(2);
@@ -77,7 +79,8 @@ int main(int argc, char *argv[]) {
           if (!std::isfinite(bsc.data()[i]))
             LK_ERR << "non-finite value at frame " << i / bsc.cols();
         if (format == "livelink")
-          WriteLiveLinkCsv(bsc, names, frame_rate, timecode_rate, start_time, os);
+          WriteLiveLinkCsv(bsc, names, frame_rate, timecode_rate, start_time,
+                           os);
         else if (format == "csv")
           WriteBscCsv(bsc, names, frame_rate, os);
         else

@@ -1,12 +1,13 @@
 // bscbin/bsc-postprocess.cc
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
+#include "bsc/bsc-postprocess.h"
+
 #include <iostream>
 #include <memory>
 
 #include "base/log.h"
 #include "bsc/bsc-names.h"
-#include "bsc/bsc-postprocess.h"
 #include "matrix/table-types.h"
 #include "util/parse-options.h"
 
@@ -70,10 +71,12 @@ int main(int argc, char *argv[]) {
           VectorF frame;
           for (int64 t = 0; t < in.rows(); ++t) {
             streamer->AcceptFrame(in.row(t).transpose());
-            while (streamer->GetFrame(&frame)) out.row(t_out++) = frame.transpose();
+            while (streamer->GetFrame(&frame))
+              out.row(t_out++) = frame.transpose();
           }
           streamer->InputFinished();
-          while (streamer->GetFrame(&frame)) out.row(t_out++) = frame.transpose();
+          while (streamer->GetFrame(&frame))
+            out.row(t_out++) = frame.transpose();
         } else {
           PostprocessBsc(opts, scales, in, &out);
         }

@@ -64,9 +64,9 @@ int main(int argc, char *argv[]) {
     if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
     BscNames ref_names = BscNames::Read(ref_names_file);
     BscNames pred_names = BscNames::Read(pred_names_file);
-    std::vector<std::string> subset =
-        subset_file.empty() ? SplitNameList(subset_list)
-                            : BscNames::Read(subset_file).Names();
+    std::vector<std::string> subset = subset_file.empty()
+                                          ? SplitNameList(subset_list)
+                                          : BscNames::Read(subset_file).Names();
     BscErrorAccumulator acc(ref_names, pred_names, subset);
 
     RandomAccessBaseFloatMatrixReader ref_reader(po.GetArg(1));

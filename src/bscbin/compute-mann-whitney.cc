@@ -25,7 +25,8 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: compute-mann-whitney [options] <sample1-rxfilename> "
         "<sample2-rxfilename>\n"
-        " or:   compute-mann-whitney [options] --columns=a,b <table-rxfilename>\n"
+        " or:   compute-mann-whitney [options] --columns=a,b "
+        "<table-rxfilename>\n"
         "e.g.: compute-mann-whitney tests/data/mann-whitney/small_5_8.x "
         "tests/data/mann-whitney/small_5_8.y\n";
     ParseOptions po(usage);
@@ -67,14 +68,15 @@ int main(int argc, char *argv[]) {
                 static_cast<long long>(r.n1), static_cast<long long>(r.n2),
                 r.u1, r.u2, r.u1 / (static_cast<double>(r.n1) * r.n2));
     std::printf("method %s\n", r.exact ? "exact" : "asymptotic");
-    if (r.exact) std::printf("z NA\n");  // no normal approximation made
-    else std::printf("z %.6f\n", r.z);
+    if (r.exact)
+      std::printf("z NA\n");  // no normal approximation made
+    else
+      std::printf("z %.6f\n", r.z);
     std::printf("p-value %.10g\n", r.p_value);
     std::fflush(stdout);
     LK_LOG << "Mann-Whitney U test (" << opts.alternative << ", "
-           << (r.exact ? "exact" : "asymptotic")
-           << (r.has_ties ? ", ties" : "") << "): U1 = " << r.u1
-           << ", p = " << r.p_value;
+           << (r.exact ? "exact" : "asymptotic") << (r.has_ties ? ", ties" : "")
+           << "): U1 = " << r.u1 << ", p = " << r.p_value;
     return 0;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';
