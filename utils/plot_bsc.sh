@@ -64,18 +64,21 @@ if [ -n "$compare" ]; then b="$(export_utt "$compare" "$compare_names" "$tmp/b")
 IFS=, read -r -a curve_list <<< "$curves"
 IFS=, read -r label_a label_b <<< "$labels"
 [ "${#curve_list[@]}" -gt 0 ] || err "--curves is empty"
+# Distinct colours (gnuplot's default 5th, yellow, is unreadable on white).
+colours=('#1f77b4' '#d62728' '#2ca02c' '#9467bd' '#ff7f0e' '#8c564b' '#e377c2' '#17becf' '#7f7f7f' '#000000')
 plots=()
 k=0
 for c in "${curve_list[@]}"; do
+  lc="lc rgb '${colours[$((k % ${#colours[@]}))]}'"
   k=$((k + 1))
   ca="$(column_of "$a" "$c")"
   [ -n "$ca" ] || err "blendshape '$c' is not in $names"
   t="$c"; [ -n "$b" ] && t="$c ($label_a)"
-  plots+=("$(gp_quote "$a") using 2:$ca with lines lw 2 lc $k dt 1 title $(gp_quote "$t")")
+  plots+=("$(gp_quote "$a") using 2:$ca with lines lw 2 $lc dt 1 title $(gp_quote "$t")")
   if [ -n "$b" ]; then
     cb="$(column_of "$b" "$c")"
     [ -n "$cb" ] || err "blendshape '$c' is not in $compare_names"
-    plots+=("$(gp_quote "$b") using 2:$cb with lines lw 2 lc $k dt 2 title $(gp_quote "$c ($label_b)")")
+    plots+=("$(gp_quote "$b") using 2:$cb with lines lw 2 $lc dt 2 title $(gp_quote "$c ($label_b)")")
   fi
 done
 {
