@@ -1,0 +1,60 @@
+// nnet/nnet-math.h -- the dense kernels the network components use: matrix
+// products through BLAS (sgemm/dgemm), the thread count of BLAS, and a
+// portable seeded Gaussian generator for initialisation.
+//
+// <cblas.h> is included only in nnet-math.cc so that OpenBLAS's macros stay
+// out of every file that includes a network header.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_NNET_NNET_MATH_H_
+#define LIPKIT_NNET_NNET_MATH_H_
+
+#include <random>
+
+#include "base/types.h"
+#include "matrix/matrix-common.h"
+
+namespace lipkit {
+
+/// C = alpha * op(A) * op(B) + beta * C on row-major raw storage, where
+/// op(A) is M x K, op(B) is K x N and C is M x N; lda/ldb/ldc are row
+/// strides.  With beta == 0, C need not be initialised.  float -> sgemm,
+/// double -> dgemm.
+template <typename Real>
+void Gemm(bool trans_a, bool trans_b, int32 m, int32 n, int32 k, Real alpha,
+          const Real *a, int32 lda, const Real *b, int32 ldb, Real beta,
+          Real *c, int32 ldc);
+
+/// (*c) = alpha * op(a) * op(b) + beta * (*c) for whole matrices.  When
+/// beta == 0, *c is resized (no allocation if it already has the size);
+/// otherwise its size must match.
+template <typename Real>
+void AddMatMat(Real alpha, const Matrix<Real> &a, bool trans_a,
+               const Matrix<Real> &b, bool trans_b, Real beta,
+               Matrix<Real> *c);
+
+/// Sets the number of threads OpenBLAS uses (>= 1).
+void SetBlasThreads(int32 num_threads);
+/// The number of threads OpenBLAS currently uses.
+int32 GetBlasThreads();
+
+/// Standard-normal numbers from a seeded mt19937 by the Box-Muller
+/// transform, so that a seed gives the same model with any C++ library
+/// (std::normal_distribution is implementation-defined).
+class GaussRandom {
+ public:
+  explicit GaussRandom(uint32 seed) : gen_(seed) {}
+  double Next();
+  /// Uniform in [0, 1).
+  double Uniform();
+  std::mt19937 &generator() { return gen_; }
+
+ private:
+  std::mt19937 gen_;
+  bool have_spare_ = false;
+  double spare_ = 0.0;
+};
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_NNET_NNET_MATH_H_
