@@ -1,6 +1,10 @@
 // nnet/nnet-nnet.cc
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics
+// when Eigen's packet code is inlined (a compiler false positive).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include "nnet/nnet-nnet.h"
 
 #include <sstream>

@@ -1,0 +1,77 @@
+// nnet/nnet-loss.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics
+// when Eigen's packet code is inlined (a compiler false positive).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "nnet/nnet-loss.h"
+
+#include <cmath>
+
+#include "base/log.h"
+
+namespace lipkit {
+
+void AlignmentToPosterior(const std::vector<int32> &ali, Posterior *post) {
+  post->resize(ali.size());
+  for (size_t t = 0; t < ali.size(); t++) {
+    (*post)[t].clear();
+    (*post)[t].emplace_back(ali[t], 1.0f);
+  }
+}
+
+template <typename Real>
+void ComputeXent(const Matrix<Real> &output, bool log_output,
+                 const FrameTargets &targets, XentStats *stats,
+                 Matrix<Real> *diff) {
+  const int32 n = output.rows(), dim = output.cols(), width = targets.ids.cols();
+  LK_ASSERT(targets.ids.rows() == n && targets.weights.rows() == n &&
+            targets.weights.cols() == width);
+  if (diff) {
+    if (log_output) *diff = output.array().exp().matrix();
+    else *diff = output;
+  }
+  // Floor for log(0): a posterior can underflow to 0 in float.
+  const double kFloor = 1e-20;
+  for (int32 r = 0; r < n; r++) {
+    double wsum = 0.0, best_w = -1.0;
+    int32 best_t = -1;
+    for (int32 k = 0; k < width; k++) {
+      int32 id = targets.ids(r, k);
+      if (id < 0) continue;
+      if (id >= dim)
+        LK_ERR << "Target class " << id << " is outside the network's "
+               << dim << " outputs";
+      double w = targets.weights(r, k);
+      double logy = log_output ? static_cast<double>(output(r, id))
+                               : std::log(std::max<double>(output(r, id),
+                                                           kFloor));
+      stats->loss -= w * logy;
+      wsum += w;
+      if (w > best_w) {
+        best_w = w;
+        best_t = id;
+      }
+    }
+    Eigen::Index best_y;
+    output.row(r).maxCoeff(&best_y);
+    if (best_t >= 0 && best_y == best_t) stats->correct += 1.0;
+    stats->frames += wsum;
+    if (diff) {
+      if (wsum != 1.0) diff->row(r) *= static_cast<Real>(wsum);
+      for (int32 k = 0; k < width; k++) {
+        int32 id = targets.ids(r, k);
+        if (id >= 0) (*diff)(r, id) -= targets.weights(r, k);
+      }
+    }
+  }
+  stats->num_frames += n;
+}
+
+template void ComputeXent<float>(const MatrixF &, bool, const FrameTargets &,
+                                 XentStats *, MatrixF *);
+template void ComputeXent<double>(const MatrixD &, bool, const FrameTargets &,
+                                  XentStats *, MatrixD *);
+
+}  // namespace lipkit
