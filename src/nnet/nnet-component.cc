@@ -5,6 +5,7 @@
 // when Eigen's packet code is inlined here (a known false positive of the
 // compiler); it says nothing about this file's code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 
 #include "nnet/nnet-component.h"
 
@@ -679,24 +680,45 @@ constexpr double kSeluLambda = 1.0507009873554804934193349852946;
 constexpr double kSeluAlpha = 1.6732632423543772848170429916717;
 }  // namespace
 
+// Element-wise loops with a data-dependent choice: -O2's cheap cost model
+// leaves them scalar, and Eigen 3.4's select() is never vectorised, so these
+// few kernels ask for vectorisation explicitly.
+#pragma GCC push_options
+#pragma GCC optimize("tree-vectorize", "vect-cost-model=dynamic")
+template <typename Real>
+static void SeluDerivKernel(const Real *__restrict out,
+                            const Real *__restrict out_diff,
+                            Real *__restrict in_diff, Eigen::Index n) {
+  const Real lambda = kSeluLambda, la = kSeluLambda * kSeluAlpha;
+  // For x <= 0 the derivative lambda * alpha * exp(x) equals out + la.
+  for (Eigen::Index i = 0; i < n; i++)
+    in_diff[i] = out_diff[i] * (out[i] > 0 ? lambda : out[i] + la);
+}
+
+template <typename Real>
+static void ReluDerivKernel(const Real *__restrict out,
+                            const Real *__restrict out_diff,
+                            Real *__restrict in_diff, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; i++)
+    in_diff[i] = out[i] > 0 ? out_diff[i] : Real(0);
+}
+#pragma GCC pop_options
+
 template <typename Real>
 void SeluComponent<Real>::Propagate(const Mat &in, Mat *out) const {
   const Real lambda = kSeluLambda, la = kSeluLambda * kSeluAlpha;
   out->resize(in.rows(), in.cols());
-  // min(x, 0) keeps exp() finite on the branch that select() discards.
-  out->array() = (in.array() > 0)
-                     .select(lambda * in.array(),
-                             la * (in.array().min(Real(0)).exp() - Real(1)));
+  // Branch-free: for x > 0 the exp term is la * (exp(0) - 1) = 0, and for
+  // x <= 0 the linear term is 0; min(x, 0) also keeps exp() finite.
+  out->array() = lambda * in.array().max(Real(0)) +
+                 la * (in.array().min(Real(0)).exp() - Real(1));
 }
 
 template <typename Real>
 void SeluComponent<Real>::Backprop(const Mat &, const Mat &out,
                                    const Mat &out_diff, Mat *in_diff) const {
-  const Real lambda = kSeluLambda, la = kSeluLambda * kSeluAlpha;
   in_diff->resize(out.rows(), out.cols());
-  // For x <= 0 the derivative lambda * alpha * exp(x) equals out + la.
-  in_diff->array() =
-      out_diff.array() * (out.array() > 0).select(lambda, out.array() + la);
+  SeluDerivKernel(out.data(), out_diff.data(), in_diff->data(), out.size());
 }
 
 template <typename Real>
@@ -737,14 +759,20 @@ void RectifiedLinearComponent<Real>::Backprop(const Mat &, const Mat &out,
                                               const Mat &out_diff,
                                               Mat *in_diff) const {
   in_diff->resize(out.rows(), out.cols());
-  in_diff->array() = (out.array() > 0).select(out_diff.array(), Real(0));
+  ReluDerivKernel(out.data(), out_diff.data(), in_diff->data(), out.size());
 }
 
 template <typename Real>
 void SoftmaxComponent<Real>::Propagate(const Mat &in, Mat *out) const {
+  typedef Eigen::Array<Real, 1, Eigen::Dynamic> RowArray;
   out->resize(in.rows(), in.cols());
-  out->array() = (in.array().colwise() - in.array().rowwise().maxCoeff()).exp();
-  out->array().colwise() /= out->array().rowwise().sum();
+  // Row by row on contiguous memory, so every step is one vectorised pass.
+  for (Eigen::Index r = 0; r < in.rows(); r++) {
+    Eigen::Map<const RowArray> x(in.data() + r * in.cols(), in.cols());
+    Eigen::Map<RowArray> y(out->data() + r * in.cols(), in.cols());
+    y = (x - x.maxCoeff()).exp();
+    y *= Real(1) / y.sum();
+  }
 }
 
 template <typename Real>
@@ -759,11 +787,14 @@ void SoftmaxComponent<Real>::Backprop(const Mat &, const Mat &out,
 
 template <typename Real>
 void LogSoftmaxComponent<Real>::Propagate(const Mat &in, Mat *out) const {
+  typedef Eigen::Array<Real, 1, Eigen::Dynamic> RowArray;
   out->resize(in.rows(), in.cols());
-  out->array() = in.array().colwise() - in.array().rowwise().maxCoeff();
-  Eigen::Array<Real, Eigen::Dynamic, 1> lse =
-      out->array().exp().rowwise().sum().log();
-  out->array().colwise() -= lse;
+  for (Eigen::Index r = 0; r < in.rows(); r++) {
+    Eigen::Map<const RowArray> x(in.data() + r * in.cols(), in.cols());
+    Eigen::Map<RowArray> y(out->data() + r * in.cols(), in.cols());
+    y = x - x.maxCoeff();
+    y -= std::log(y.exp().sum());
+  }
 }
 
 template <typename Real>
