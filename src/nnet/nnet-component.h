@@ -148,6 +148,13 @@ class UpdatableComponent : public Component<Real> {
   /// Gradient of the objective summed over rows with respect to the
   /// parameters, flattened as GetParams() (for tests and diagnostics).
   void ComputeGradient(const Mat &in, const Mat &out_diff, Vec *grad);
+  /// Forgets the momentum history (each epoch starts afresh, as each
+  /// epoch is a separate process in Kaldi's nnet1, so that a resumed run
+  /// trains exactly as an uninterrupted one).
+  void ResetMomentum() {
+    weights_corr_.resize(0, 0);
+    bias_corr_.resize(0);
+  }
   /// One step: corr = momentum * corr + gradient; W -= lr * coef * corr.
   void Update(const Mat &in, const Mat &out_diff, const SgdOptions &opts);
 

@@ -8,10 +8,81 @@
 #include "nnet/nnet-loss.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
 
 #include "base/log.h"
+#include "util/io-funcs.h"
 
 namespace lipkit {
+
+void PosteriorHolder::Write(std::ostream &os, bool binary, const T &t) {
+  InitKaldiOutputStream(os, binary);
+  if (binary) {
+    WriteBasicType(os, true, static_cast<int32>(t.size()));
+    for (const auto &frame : t) {
+      WriteBasicType(os, true, static_cast<int32>(frame.size()));
+      for (const auto &p : frame) {
+        WriteBasicType(os, true, p.first);
+        WriteBasicType(os, true, p.second);
+      }
+    }
+  } else {
+    for (const auto &frame : t) {
+      os << "[ ";
+      for (const auto &p : frame) os << p.first << ' ' << p.second << ' ';
+      os << "] ";
+    }
+    os << '\n';
+  }
+}
+
+void PosteriorHolder::Read(std::istream &is) {
+  bool binary;
+  InitKaldiInputStream(is, &binary);
+  t_.clear();
+  if (binary) {
+    int32 n;
+    ReadBasicType(is, true, &n);
+    if (n < 0) LK_ERR << "Reading posterior: impossible frame count " << n;
+    t_.resize(n);
+    for (int32 i = 0; i < n; i++) {
+      int32 m;
+      ReadBasicType(is, true, &m);
+      if (m < 0) LK_ERR << "Reading posterior: impossible count " << m
+                        << " at frame " << i;
+      t_[i].resize(m);
+      for (int32 j = 0; j < m; j++) {
+        ReadBasicType(is, true, &t_[i][j].first);
+        ReadBasicType(is, true, &t_[i][j].second);
+      }
+    }
+    return;
+  }
+  std::string line = internal::ReadRestOfLine(is);
+  std::istringstream ls(line);
+  std::string tok;
+  while (ls >> tok) {
+    if (tok != "[")
+      LK_ERR << "Reading posterior in text mode: expected '[', got '" << tok
+             << "'";
+    t_.emplace_back();
+    while (true) {
+      if (!(ls >> tok))
+        LK_ERR << "Reading posterior in text mode: missing ']'";
+      if (tok == "]") break;
+      char *end = nullptr;
+      long id = std::strtol(tok.c_str(), &end, 10);
+      std::string wtok;
+      if (*end != '\0' || !(ls >> wtok))
+        LK_ERR << "Reading posterior in text mode: bad pair at '" << tok << "'";
+      double w = std::strtod(wtok.c_str(), &end);
+      if (*end != '\0')
+        LK_ERR << "Reading posterior in text mode: bad weight '" << wtok << "'";
+      t_.back().emplace_back(static_cast<int32>(id), static_cast<BaseFloat>(w));
+    }
+  }
+}
 
 void AlignmentToPosterior(const std::vector<int32> &ali, Posterior *post) {
   post->resize(ali.size());

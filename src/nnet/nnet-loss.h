@@ -10,11 +10,22 @@
 
 #include "base/types.h"
 #include "matrix/matrix-common.h"
+#include "util/kaldi-holder.h"
 
 namespace lipkit {
 
 /// Kaldi's Posterior: per frame, (class id, weight) pairs.
 typedef std::vector<std::vector<std::pair<int32, BaseFloat>>> Posterior;
+
+/// Table holder for Posterior in Kaldi's encoding.  Binary: int32 frame
+/// count, then per frame an int32 count and (int32 id, float weight) pairs.
+/// Text: "[ id weight id weight ] [ ... ]" on one line.
+class PosteriorHolder : public HolderBase<Posterior> {
+ public:
+  typedef Posterior T;
+  static void Write(std::ostream &os, bool binary, const T &t);
+  void Read(std::istream &is);
+};
 
 /// Converts per-frame class ids (e.g. pdf ids from ali-to-pdf) to a
 /// Posterior with weight 1.

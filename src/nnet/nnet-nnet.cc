@@ -206,6 +206,13 @@ void Nnet<Real>::SetParams(const Vec &params) {
 }
 
 template <typename Real>
+void Nnet<Real>::ResetMomentum() {
+  for (auto &c : components_)
+    if (c->IsUpdatable())
+      static_cast<UpdatableComponent<Real> &>(*c).ResetMomentum();
+}
+
+template <typename Real>
 void Nnet<Real>::SetFrozen(int32 c, bool frozen) {
   if (c < 0 || c >= NumComponents())
     LK_ERR << "No component " << c << " in a network of " << NumComponents();
@@ -287,7 +294,7 @@ void Nnet<Real>::Read(const std::string &rxfilename) {
     Read(ki.Stream(), binary);
   } catch (const Error &e) {
     LK_ERR << "Reading model " << PrintableRxfilename(rxfilename) << ": "
-           << e.what();
+           << e.message();
   }
 }
 

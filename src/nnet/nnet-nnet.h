@@ -70,6 +70,8 @@ class Nnet {
   int32 NumParams() const;
   void GetParams(Vec *params) const;
   void SetParams(const Vec &params);
+  /// Forgets the momentum of every updatable component.
+  void ResetMomentum();
   /// Freezes (or unfreezes) component c; an error if it has no parameters.
   void SetFrozen(int32 c, bool frozen);
 

@@ -1,0 +1,223 @@
+// nnet/nnet-train-test.cc -- the shuffle buffer, training on a separable
+// synthetic task, determinism, the newbob schedule and resuming.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 false positive inside its AVX-512 intrinsics (see nnet-component.cc).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "nnet/nnet-train.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "nnet/nnet-math.h"
+#include "nnet/nnet-proto.h"
+
+namespace lipkit {
+namespace {
+
+struct Utt {
+  std::string key;
+  MatrixF feats;
+  Posterior targets;
+};
+
+class VectorSource : public FrameSource {
+ public:
+  explicit VectorSource(const std::vector<Utt> *utts) : utts_(utts) {}
+  bool Next(std::string *key, MatrixF *feats, Posterior *targets) override {
+    if (pos_ >= utts_->size()) return false;
+    const Utt &u = (*utts_)[pos_++];
+    *key = u.key;
+    *feats = u.feats;
+    *targets = u.targets;
+    return true;
+  }
+
+ private:
+  const std::vector<Utt> *utts_;
+  size_t pos_ = 0;
+};
+
+// Four classes in segments of 5-14 frames; each class has its own mean in 6
+// dims (far apart relative to the noise), shifted by an offset the global
+// normalisation must remove.
+std::vector<Utt> MakeData(int32 num_utts, uint32 seed) {
+  GaussRandom rng(seed);
+  const double means[4][6] = {{2, 0, 0, 0, 1, 0}, {0, 2, 0, 0, 0, 1},
+                              {0, 0, 2, 0, -1, 0}, {0, 0, 0, 2, 0, -1}};
+  std::vector<Utt> utts(num_utts);
+  for (int32 u = 0; u < num_utts; u++) {
+    Utt &utt = utts[u];
+    utt.key = "utt" + std::to_string(u);
+    std::vector<int32> ali;
+    while (ali.size() < 60) {
+      int32 c = static_cast<int32>(rng.Uniform() * 4);
+      int32 len = 5 + static_cast<int32>(rng.Uniform() * 10);
+      for (int32 i = 0; i < len; i++) ali.push_back(c);
+    }
+    utt.feats.resize(ali.size(), 6);
+    for (size_t t = 0; t < ali.size(); t++)
+      for (int32 d = 0; d < 6; d++)
+        utt.feats(t, d) = 10.0 + means[ali[t]][d] + 0.5 * rng.Next();
+    AlignmentToPosterior(ali, &utt.targets);
+  }
+  return utts;
+}
+
+Nnet<float> MakeNnet(const std::vector<Utt> &data) {
+  std::istringstream proto(
+      "<GlobalNormalize> <InputDim> 6\n"
+      "<Splice> <LeftContext> 1 <RightContext> 1\n"
+      "<AffineTransform> <OutputDim> 16\n<Selu>\n"
+      "<AffineTransform> <OutputDim> 4\n<Softmax>\n");
+  Nnet<float> nnet;
+  InitNnetFromProto(proto, "proto", 1, &nnet);
+  VectorD sum = VectorD::Zero(6), sum_sq = VectorD::Zero(6);
+  double n = 0;
+  for (const Utt &u : data) {
+    MatrixD f = u.feats.cast<double>();
+    sum += f.colwise().sum().transpose();
+    sum_sq += f.array().square().matrix().colwise().sum().transpose();
+    n += f.rows();
+  }
+  dynamic_cast<GlobalNormalize<float> &>(nnet.GetComponent(0))
+      .SetFromStats(sum, sum_sq, n);
+  return nnet;
+}
+
+NnetTrainOptions SmallOpts() {
+  NnetTrainOptions o;
+  o.minibatch_size = 16;
+  o.randomizer_size = 200;
+  o.learn_rate = 0.01;
+  o.momentum = 0.5;
+  return o;
+}
+
+TEST(FrameShuffleBuffer, KeepsEveryFrameOnceWithItsTarget) {
+  FrameShuffleBuffer buf(10, 1, 3);
+  MatrixF f(7, 1);
+  Posterior p(7);
+  for (int32 i = 0; i < 7; i++) {
+    f(i, 0) = i;
+    p[i] = {{100 + i, 1.0f}};
+  }
+  buf.Add(f, p, 7);
+  buf.Add(f * 1.0f + MatrixF::Constant(7, 1, 7.0f), p, 5);  // 7..11
+  buf.Shuffle();
+  std::set<int32> seen;
+  MatrixF out;
+  FrameTargets t;
+  while (buf.NumFrames() > 0) {
+    buf.Take(5, &out, &t);
+    for (int32 r = 0; r < out.rows(); r++) {
+      int32 v = static_cast<int32>(out(r, 0));
+      EXPECT_TRUE(seen.insert(v).second);
+      EXPECT_EQ(t.ids(r, 0), 100 + (v % 7));
+    }
+  }
+  EXPECT_EQ(seen.size(), 12u);
+  EXPECT_NE(*seen.begin(), -1);
+}
+
+TEST(Train, SeparableTaskReachesHighAccuracy) {
+  SetBlasThreads(1);
+  std::vector<Utt> train = MakeData(40, 1), cv = MakeData(10, 2);
+  Nnet<float> nnet = MakeNnet(train);
+  NnetTrainOptions opts = SmallOpts();
+  VectorSource cv0(&cv);
+  EpochResult before = RunXentEpoch(&cv0, false, opts, 0, 0, 0, &nnet);
+  for (int32 epoch = 1; epoch <= 3; epoch++) {
+    VectorSource src(&train);
+    RunXentEpoch(&src, true, opts, opts.learn_rate, epoch, 0, &nnet);
+  }
+  VectorSource cv1(&cv);
+  EpochResult after = RunXentEpoch(&cv1, false, opts, 0, 0, 0, &nnet);
+  // Chance is 25%; the classes are about 4 noise deviations apart.
+  EXPECT_LT(before.stats.Accuracy(), 0.5);
+  EXPECT_GT(after.stats.Accuracy(), 0.97);
+  EXPECT_LT(after.stats.AvgLoss(), 0.15);
+  EXPECT_EQ(after.stats.num_frames, before.stats.num_frames);
+}
+
+TEST(Train, DeterministicForSeedAndThreads) {
+  SetBlasThreads(1);
+  std::vector<Utt> train = MakeData(20, 1);
+  VectorF p[2];
+  for (int32 run = 0; run < 2; run++) {
+    Nnet<float> nnet = MakeNnet(train);
+    VectorSource src(&train);
+    RunXentEpoch(&src, true, SmallOpts(), 0.01, 42, 0, &nnet);
+    nnet.GetParams(&p[run]);
+  }
+  EXPECT_EQ(p[0], p[1]);
+}
+
+TEST(Train, BadUtterancesAreCountedAndFailTheRun) {
+  std::vector<Utt> train = MakeData(4, 1);
+  train[1].feats(3, 2) = std::nanf("");
+  train[2].targets.resize(10);  // 60+ feature frames vs 10 targets
+  Nnet<float> nnet = MakeNnet(MakeData(4, 1));
+  NnetTrainOptions opts = SmallOpts();
+  VectorSource src(&train);
+  EXPECT_THROW(RunXentEpoch(&src, true, opts, 0.01, 1, 0, &nnet), Error);
+  opts.max_fail_frac = 0.5;
+  VectorSource src2(&train);
+  EpochResult r = RunXentEpoch(&src2, true, opts, 0.01, 1, 0, &nnet);
+  EXPECT_EQ(r.num_done, 2);
+  EXPECT_EQ(r.num_failed, 2);
+}
+
+std::string TempDir() {
+  char dir[] = "/tmp/nnet-train-test-XXXXXX";
+  EXPECT_TRUE(mkdtemp(dir) != nullptr);
+  return dir;
+}
+
+TEST(TrainNewbob, HalvesAndResumesExactly) {
+  SetBlasThreads(1);
+  std::vector<Utt> train = MakeData(30, 1), cv = MakeData(8, 2);
+  auto mk_tr = [&]() { return std::unique_ptr<FrameSource>(new VectorSource(&train)); };
+  auto mk_cv = [&]() { return std::unique_ptr<FrameSource>(new VectorSource(&cv)); };
+  NnetTrainOptions opts = SmallOpts();
+  NewbobOptions nb;
+  nb.max_iters = 5;
+  nb.start_halving_impr = 0.5;  // halve from the second epoch on
+  nb.end_halving_impr = -1.0;   // never stop early
+
+  std::string straight = TempDir(), resumed = TempDir();
+  Nnet<float> a = MakeNnet(train);
+  TrainNewbob(mk_tr, mk_cv, opts, nb, straight, &a);
+  Nnet<float> b = MakeNnet(train);
+  nb.max_iters = 2;
+  TrainNewbob(mk_tr, mk_cv, opts, nb, resumed, &b);
+  nb.max_iters = 5;
+  Nnet<float> c;  // the state in the directory supplies the model
+  TrainNewbob(mk_tr, mk_cv, opts, nb, resumed, &c);
+  VectorF pa, pc;
+  a.GetParams(&pa);
+  c.GetParams(&pc);
+  EXPECT_EQ(pa, pc);
+
+  NewbobState st;
+  st.Read(straight + "/state");
+  EXPECT_EQ(st.iter, 5);
+  EXPECT_TRUE(st.halving);
+  EXPECT_LT(st.learn_rate, opts.learn_rate);
+  std::ifstream curve(straight + "/curve.tsv");
+  std::string line;
+  int32 lines = 0;
+  while (std::getline(curve, line)) lines++;
+  EXPECT_EQ(lines, 1 + 1 + 5);  // header, epoch 0, five epochs
+  int rc = std::system(("rm -rf " + straight + " " + resumed).c_str());
+  EXPECT_EQ(rc, 0);
+}
+
+}  // namespace
+}  // namespace lipkit

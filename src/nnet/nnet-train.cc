@@ -1,0 +1,503 @@
+// nnet/nnet-train.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 false positive inside its AVX-512 intrinsics (see nnet-component.cc).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "nnet/nnet-train.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "base/log.h"
+#include "base/timer.h"
+#include "matrix/table-types.h"
+#include "util/kaldi-io.h"
+#include "util/table-types.h"
+
+namespace lipkit {
+
+void NnetTrainOptions::Register(OptionsItf *opts) {
+  opts->Register("minibatch-size", &minibatch_size,
+                 "Frames per minibatch (one SGD step)");
+  opts->Register("randomizer-size", &randomizer_size,
+                 "Frames held in the shuffle buffer");
+  opts->Register("randomizer-seed", &randomizer_seed,
+                 "Seed of the shuffle (epoch N uses seed + N)");
+  opts->Register("learn-rate", &learn_rate,
+                 "Learning rate (the gradient is summed over the minibatch)");
+  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
+  opts->Register("l2-penalty", &l2_penalty, "L2 penalty per frame (weights)");
+  opts->Register("length-tolerance", &length_tolerance,
+                 "Allowed difference in frames between features and targets");
+  opts->Register("max-fail-frac", &max_fail_frac,
+                 "Fraction of utterances allowed to fail in a pass");
+}
+
+void NnetTrainOptions::Validate() const {
+  if (minibatch_size <= 0)
+    LK_ERR << "--minibatch-size must be > 0, got " << minibatch_size;
+  if (randomizer_size < minibatch_size)
+    LK_ERR << "--randomizer-size (" << randomizer_size
+           << ") must be >= --minibatch-size (" << minibatch_size << ")";
+  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
+  if (!(momentum >= 0 && momentum < 1))
+    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
+  if (!(l2_penalty >= 0)) LK_ERR << "--l2-penalty must be >= 0";
+  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
+  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
+    LK_ERR << "--max-fail-frac must be in [0, 1]";
+}
+
+std::string NnetTrainOptions::ToString() const {
+  std::ostringstream os;
+  os << "--minibatch-size=" << minibatch_size << " --randomizer-size="
+     << randomizer_size << " --randomizer-seed=" << randomizer_seed
+     << " --learn-rate=" << learn_rate << " --momentum=" << momentum
+     << " --l2-penalty=" << l2_penalty << " --length-tolerance="
+     << length_tolerance << " --max-fail-frac=" << max_fail_frac;
+  return os.str();
+}
+
+void NewbobOptions::Register(OptionsItf *opts) {
+  opts->Register("max-iters", &max_iters, "Maximum number of epochs");
+  opts->Register("min-iters", &min_iters,
+                 "Epochs run (and accepted) before stopping is allowed");
+  opts->Register("keep-lr-iters", &keep_lr_iters,
+                 "Epochs at the initial learning rate before halving may start");
+  opts->Register("halving-factor", &halving_factor,
+                 "Learning-rate factor per epoch once halving has started");
+  opts->Register("start-halving-impr", &start_halving_impr,
+                 "Relative held-out improvement below which halving starts");
+  opts->Register("end-halving-impr", &end_halving_impr,
+                 "Relative held-out improvement below which training stops");
+}
+
+void NewbobOptions::Validate() const {
+  if (max_iters < 1) LK_ERR << "--max-iters must be >= 1";
+  if (min_iters < 0 || keep_lr_iters < 0)
+    LK_ERR << "--min-iters and --keep-lr-iters must be >= 0";
+  if (!(halving_factor > 0 && halving_factor <= 1))
+    LK_ERR << "--halving-factor must be in (0, 1], got " << halving_factor;
+}
+
+std::string NewbobOptions::ToString() const {
+  std::ostringstream os;
+  os << "--max-iters=" << max_iters << " --min-iters=" << min_iters
+     << " --keep-lr-iters=" << keep_lr_iters << " --halving-factor="
+     << halving_factor << " --start-halving-impr=" << start_halving_impr
+     << " --end-halving-impr=" << end_halving_impr;
+  return os.str();
+}
+
+// ------------------------------------------------------- TableFrameSource
+
+namespace {
+
+class TableFrameSource : public FrameSource {
+ public:
+  TableFrameSource(const std::string &feats, const std::string &targets,
+                   bool posteriors)
+      : feats_(feats), posteriors_(posteriors) {
+    if (posteriors) post_.reset(new RandomAccessTableReader<PosteriorHolder>(targets));
+    else ali_.reset(new RandomAccessInt32VectorReader(targets));
+  }
+  bool Next(std::string *key, MatrixF *feats, Posterior *targets) override {
+    if (feats_.Done()) return false;
+    *key = feats_.Key();
+    *feats = feats_.Value();
+    targets->clear();
+    if (posteriors_) {
+      if (post_->HasKey(*key)) *targets = post_->Value(*key);
+    } else if (ali_->HasKey(*key)) {
+      AlignmentToPosterior(ali_->Value(*key), targets);
+    }
+    feats_.Next();
+    return true;
+  }
+
+ private:
+  SequentialBaseFloatMatrixReader feats_;
+  bool posteriors_;
+  std::unique_ptr<RandomAccessInt32VectorReader> ali_;
+  std::unique_ptr<RandomAccessTableReader<PosteriorHolder>> post_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> NewTableFrameSource(
+    const std::string &feats_rspecifier, const std::string &targets_rspecifier,
+    bool targets_are_posteriors) {
+  return std::unique_ptr<FrameSource>(new TableFrameSource(
+      feats_rspecifier, targets_rspecifier, targets_are_posteriors));
+}
+
+// ----------------------------------------------------- FrameShuffleBuffer
+
+FrameShuffleBuffer::FrameShuffleBuffer(int32 capacity, int32 dim, uint32 seed)
+    : capacity_(capacity), dim_(dim), rng_(seed) {
+  Reserve(capacity, 1);
+}
+
+void FrameShuffleBuffer::Reserve(int32 frames, int32 width) {
+  int32 rows = feats_.rows(), cols = targets_.ids.cols();
+  if (frames > rows || width > cols) {
+    int32 new_rows = std::max(frames, rows < frames ? 2 * rows : rows);
+    int32 new_cols = std::max(width, cols);
+    feats_.conservativeResize(new_rows, dim_);
+    targets_.ids.conservativeResize(new_rows, new_cols);
+    targets_.weights.conservativeResize(new_rows, new_cols);
+    if (new_cols > cols) {
+      targets_.ids.rightCols(new_cols - cols).setConstant(-1);
+      targets_.weights.rightCols(new_cols - cols).setZero();
+    }
+  }
+}
+
+void FrameShuffleBuffer::Add(const MatrixF &feats, const Posterior &targets,
+                             int32 num_frames) {
+  LK_ASSERT(feats.cols() == dim_ && feats.rows() >= num_frames &&
+            static_cast<int32>(targets.size()) >= num_frames);
+  if (begin_ > 0) {
+    // Move the frames not yet taken to the front (rows are contiguous).
+    int32 n = NumFrames(), w = targets_.ids.cols();
+    std::memmove(feats_.data(), feats_.data() + static_cast<size_t>(begin_) * dim_,
+                 sizeof(float) * static_cast<size_t>(n) * dim_);
+    std::memmove(targets_.ids.data(),
+                 targets_.ids.data() + static_cast<size_t>(begin_) * w,
+                 sizeof(int32) * static_cast<size_t>(n) * w);
+    std::memmove(targets_.weights.data(),
+                 targets_.weights.data() + static_cast<size_t>(begin_) * w,
+                 sizeof(float) * static_cast<size_t>(n) * w);
+    begin_ = 0;
+    end_ = n;
+  }
+  size_t width = 1;
+  for (int32 t = 0; t < num_frames; t++)
+    width = std::max(width, targets[t].size());
+  Reserve(end_ + num_frames, width);
+  feats_.middleRows(end_, num_frames) = feats.topRows(num_frames);
+  const int32 w = targets_.ids.cols();
+  for (int32 t = 0; t < num_frames; t++) {
+    const auto &frame = targets[t];
+    for (int32 k = 0; k < w; k++) {
+      bool have = k < static_cast<int32>(frame.size());
+      targets_.ids(end_ + t, k) = have ? frame[k].first : -1;
+      targets_.weights(end_ + t, k) = have ? frame[k].second : 0.0f;
+    }
+  }
+  end_ += num_frames;
+}
+
+void FrameShuffleBuffer::Shuffle() {
+  // Fisher-Yates with mt19937's fully specified output (the distributions of
+  // <random> differ between standard libraries; the bias of % is < 1e-5).
+  for (int32 i = NumFrames() - 1; i > 0; i--) {
+    int32 j = static_cast<int32>(rng_() % static_cast<uint32>(i + 1));
+    if (i == j) continue;
+    feats_.row(begin_ + i).swap(feats_.row(begin_ + j));
+    targets_.ids.row(begin_ + i).swap(targets_.ids.row(begin_ + j));
+    targets_.weights.row(begin_ + i).swap(targets_.weights.row(begin_ + j));
+  }
+}
+
+void FrameShuffleBuffer::Take(int32 n, MatrixF *feats, FrameTargets *targets) {
+  n = std::min(n, NumFrames());
+  *feats = feats_.middleRows(begin_, n);
+  targets->ids = targets_.ids.middleRows(begin_, n);
+  targets->weights = targets_.weights.middleRows(begin_, n);
+  begin_ += n;
+  if (begin_ == end_) begin_ = end_ = 0;
+}
+
+// ------------------------------------------------------------ RunXentEpoch
+
+EpochResult RunXentEpoch(FrameSource *source, bool train,
+                         const NnetTrainOptions &opts, double learn_rate,
+                         uint32 seed, int64 expected_frames,
+                         Nnet<BaseFloat> *nnet) {
+  Timer timer;
+  const int32 n = nnet->NumComponents();
+  if (n == 0) LK_ERR << "The network is empty";
+  const std::string last = nnet->GetComponent(n - 1).Type();
+  const bool log_output = (last == "<LogSoftmax>");
+  if (!log_output && last != "<Softmax>")
+    LK_ERR << "Cross-entropy training needs a network ending in <Softmax> or "
+           << "<LogSoftmax>, this one ends in " << last;
+  const int32 begin = nnet->FrameLocalBegin();
+  if (begin >= n)
+    LK_ERR << "The network has no frame-local components to train";
+  const int32 num_classes = nnet->OutputDim(), mb = opts.minibatch_size;
+  SgdOptions sgd;
+  sgd.learn_rate = learn_rate;
+  sgd.momentum = opts.momentum;
+  sgd.l2_penalty = opts.l2_penalty;
+
+  if (train) nnet->ResetMomentum();
+  FrameShuffleBuffer buffer(train ? opts.randomizer_size : mb,
+                            nnet->DimAt(begin), seed);
+  ProgressLogger progress(train ? "training frames" : "held-out frames",
+                          expected_frames);
+  EpochResult res;
+  MatrixF feats, x, batch, out, diff;
+  FrameTargets batch_targets;
+  Posterior targets;
+  std::string key;
+
+  auto run_batch = [&](int32 count) {
+    buffer.Take(count, &batch, &batch_targets);
+    if (train) {
+      const MatrixF &y = nnet->Propagate(batch, begin);
+      ComputeXent(y, log_output, batch_targets, &res.stats, &diff);
+      nnet->Backprop(diff, n - 1, sgd);
+    } else {
+      nnet->Feedforward(batch, &out, begin);
+      ComputeXent(out, log_output, batch_targets, &res.stats,
+                  static_cast<MatrixF *>(nullptr));
+    }
+    progress.Update(res.stats.num_frames);
+  };
+
+  while (source->Next(&key, &feats, &targets)) {
+    const int32 num_feats = feats.rows(), num_targets = targets.size();
+    if (feats.cols() != nnet->InputDim()) {
+      LK_WARN << "Utterance " << key << ": features have dim " << feats.cols()
+              << ", the model expects " << nnet->InputDim();
+      res.num_failed++;
+      continue;
+    }
+    if (!feats.allFinite()) {
+      LK_WARN << "Utterance " << key << ": features contain NaN or infinity";
+      res.num_failed++;
+      continue;
+    }
+    if (targets.empty()) {
+      LK_WARN << "Utterance " << key << ": no targets";
+      res.num_failed++;
+      continue;
+    }
+    if (std::abs(num_feats - num_targets) > opts.length_tolerance) {
+      LK_WARN << "Utterance " << key << ": " << num_feats
+              << " feature frames but " << num_targets
+              << " target frames (--length-tolerance="
+              << opts.length_tolerance << ")";
+      res.num_failed++;
+      continue;
+    }
+    const int32 frames = std::min(num_feats, num_targets);
+    bool bad_target = false;
+    for (int32 t = 0; t < frames && !bad_target; t++)
+      for (const auto &p : targets[t])
+        if (p.first < 0 || p.first >= num_classes || !std::isfinite(p.second)) {
+          LK_WARN << "Utterance " << key << ": frame " << t << " has target "
+                  << p.first << " (weight " << p.second
+                  << "), the model has " << num_classes << " outputs";
+          bad_target = true;
+          break;
+        }
+    if (bad_target) {
+      res.num_failed++;
+      continue;
+    }
+    nnet->Feedforward(feats, &x, 0, begin);
+    buffer.Add(x, targets, frames);
+    res.num_done++;
+    if (!train || buffer.Full()) {
+      if (train) buffer.Shuffle();
+      while (buffer.NumFrames() >= mb) run_batch(mb);
+    }
+  }
+  if (train) buffer.Shuffle();
+  while (buffer.NumFrames() > 0) run_batch(mb);
+  res.seconds = timer.Elapsed();
+
+  const int32 total = res.num_done + res.num_failed;
+  if (res.num_done == 0)
+    LK_ERR << "No usable utterances (" << res.num_failed << " failed)";
+  if (res.num_failed > opts.max_fail_frac * total)
+    LK_ERR << res.num_failed << " of " << total
+           << " utterances failed (--max-fail-frac=" << opts.max_fail_frac
+           << ")";
+  return res;
+}
+
+// -------------------------------------------------------------- newbob
+
+void NewbobState::Write(const std::string &filename) const {
+  std::ostringstream os;
+  os.precision(17);
+  os << "iter " << iter << "\nlearn-rate " << learn_rate << "\nhalving "
+     << (halving ? 1 : 0) << "\nloss " << loss << "\nbest-model "
+     << best_model << "\ndone " << (done ? 1 : 0) << "\ntrain-frames "
+     << train_frames << "\n";
+  WriteFileAtomic(filename, os.str());
+}
+
+void NewbobState::Read(const std::string &filename) {
+  std::istringstream is(ReadWholeFile(filename));
+  std::string k;
+  int32 seen = 0;
+  while (is >> k) {
+    if (k == "iter") is >> iter;
+    else if (k == "learn-rate") is >> learn_rate;
+    else if (k == "halving") { int h; is >> h; halving = h != 0; }
+    else if (k == "loss") is >> loss;
+    else if (k == "best-model") is >> best_model;
+    else if (k == "done") { int d; is >> d; done = d != 0; }
+    else if (k == "train-frames") is >> train_frames;
+    else LK_ERR << "Training state " << filename << ": unknown field " << k;
+    if (!is) LK_ERR << "Training state " << filename << ": bad value for " << k;
+    seen++;
+  }
+  if (seen < 7 || best_model.empty())
+    LK_ERR << "Training state " << filename << " is incomplete";
+}
+
+namespace {
+
+bool FileExists(const std::string &path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+void AppendLine(const std::string &path, const std::string &line) {
+  std::ofstream os(path, std::ios::app);
+  os << line << '\n';
+  if (!os) LK_ERR << "Cannot append to " << path;
+}
+
+std::string CurveLine(int32 iter, double lr, const EpochResult *tr,
+                      const EpochResult *cv, const char *status) {
+  std::ostringstream os;
+  os << iter << '\t' << lr << '\t';
+  if (tr) os << tr->stats.AvgLoss() << '\t' << 100 * tr->stats.Accuracy();
+  else os << "-\t-";
+  os << '\t';
+  if (cv) os << cv->stats.AvgLoss() << '\t' << 100 * cv->stats.Accuracy();
+  else os << "-\t-";
+  os << '\t' << status << '\t';
+  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
+  else os << '-';
+  return os.str();
+}
+
+}  // namespace
+
+void TrainNewbob(
+    const std::function<std::unique_ptr<FrameSource>()> &make_train,
+    const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
+    const NnetTrainOptions &opts, const NewbobOptions &newbob,
+    const std::string &dir, Nnet<BaseFloat> *nnet) {
+  opts.Validate();
+  newbob.Validate();
+  const bool have_cv = static_cast<bool>(make_heldout);
+  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
+  NewbobState st;
+  bool resumed = false;
+  if (!dir.empty()) {
+    if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)
+      LK_ERR << "Cannot create directory " << dir << ": " << std::strerror(errno);
+    if (FileExists(state_file)) {
+      st.Read(state_file);
+      nnet->Read(dir + "/" + st.best_model);
+      resumed = true;
+      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
+             << st.best_model << ", learning rate " << st.learn_rate;
+    }
+  }
+  if (!resumed) {
+    st.learn_rate = opts.learn_rate;
+    EpochResult cv0;
+    if (have_cv) {
+      std::unique_ptr<FrameSource> cv = make_heldout();
+      cv0 = RunXentEpoch(cv.get(), false, opts, 0.0, 0, 0, nnet);
+      st.loss = cv0.stats.AvgLoss();
+      LK_LOG << "Epoch 0 (initial model): held-out loss " << st.loss
+             << ", frame accuracy " << 100 * cv0.stats.Accuracy() << "% over "
+             << cv0.stats.num_frames << " frames";
+    }
+    if (!dir.empty()) {
+      st.best_model = "nnet.init";
+      nnet->Write(dir + "/" + st.best_model, true);
+      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-loss\ttrain-acc%\t"
+                              "heldout-loss\theldout-acc%\tstatus\tframes/s\n";
+      AppendLine(curve, CurveLine(0, st.learn_rate, nullptr,
+                                  have_cv ? &cv0 : nullptr, "initial"));
+      st.Write(state_file);
+    }
+  }
+  if (!have_cv && !st.done)
+    LK_LOG << "No held-out set: training " << newbob.max_iters
+           << " epochs at a constant learning rate";
+  while (!st.done && st.iter < newbob.max_iters) {
+    const int32 iter = st.iter + 1;
+    Nnet<BaseFloat> trained(*nnet);
+    std::unique_ptr<FrameSource> tr_src = make_train();
+    EpochResult tr = RunXentEpoch(tr_src.get(), true, opts, st.learn_rate,
+                                  opts.randomizer_seed + iter, st.train_frames,
+                                  &trained);
+    st.train_frames = tr.stats.num_frames;
+    LK_LOG << "Epoch " << iter << ": training loss " << tr.stats.AvgLoss()
+           << ", frame accuracy " << 100 * tr.stats.Accuracy() << "%, "
+           << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
+           << static_cast<int64>(tr.FramesPerSecond())
+           << " frames/s), learning rate " << st.learn_rate;
+    const char *status = "trained";
+    EpochResult cv;
+    const double lr_used = st.learn_rate;
+    if (!have_cv) {
+      *nnet = trained;
+      st.iter = iter;
+      st.best_model = "nnet.iter" + std::to_string(iter);
+    } else {
+      std::unique_ptr<FrameSource> cv_src = make_heldout();
+      cv = RunXentEpoch(cv_src.get(), false, opts, 0.0, 0, 0, &trained);
+      const double loss_new = cv.stats.AvgLoss(), loss_prev = st.loss;
+      const bool accept = loss_new < st.loss || iter <= newbob.keep_lr_iters ||
+                          iter <= newbob.min_iters;
+      LK_LOG << "Epoch " << iter << ": held-out loss " << loss_new
+             << ", frame accuracy " << 100 * cv.stats.Accuracy() << "%, "
+             << (accept ? "accepted" : "rejected") << " (previous loss "
+             << loss_prev << ")";
+      status = accept ? "accepted" : "rejected";
+      if (accept) {
+        *nnet = trained;
+        st.loss = loss_new;
+        st.best_model = "nnet.iter" + std::to_string(iter);
+      }
+      st.iter = iter;
+      if (iter > newbob.keep_lr_iters) {
+        const double rel_impr = (loss_prev - st.loss) / loss_prev;
+        if (st.halving && rel_impr < newbob.end_halving_impr) {
+          if (iter > newbob.min_iters) {
+            st.done = true;
+            LK_LOG << "Relative improvement " << rel_impr << " < "
+                   << newbob.end_halving_impr << " while halving: finished";
+          }
+        } else {
+          if (rel_impr < newbob.start_halving_impr) st.halving = true;
+          if (st.halving) st.learn_rate *= newbob.halving_factor;
+        }
+      }
+    }
+    if (!dir.empty()) {
+      if (std::string(status) != "rejected")
+        nnet->Write(dir + "/" + st.best_model, true);
+      AppendLine(curve, CurveLine(iter, lr_used, &tr, have_cv ? &cv : nullptr,
+                                  status));
+      st.Write(state_file);
+    }
+  }
+  if (have_cv)
+    LK_LOG << "Training finished after " << st.iter
+           << " epochs; best held-out loss " << st.loss << " ("
+           << st.best_model << ")";
+}
+
+}  // namespace lipkit

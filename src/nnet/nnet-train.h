@@ -1,0 +1,144 @@
+// nnet/nnet-train.h -- frame-level cross-entropy training: minibatch SGD
+// with momentum over a bounded shuffle buffer, and Kaldi nnet1's "newbob"
+// learning-rate schedule (halving on held-out loss), resumable.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_NNET_NNET_TRAIN_H_
+#define LIPKIT_NNET_NNET_TRAIN_H_
+
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "nnet/nnet-loss.h"
+#include "nnet/nnet-nnet.h"
+#include "util/options-itf.h"
+
+namespace lipkit {
+
+struct NnetTrainOptions {
+  int32 minibatch_size = 256;
+  /// Frames held in the shuffle buffer (memory: this x the spliced dim x 4
+  /// bytes, 110 MB for 32768 x 840).
+  int32 randomizer_size = 32768;
+  int32 randomizer_seed = 777;
+  double learn_rate = 0.008;
+  double momentum = 0.0;
+  double l2_penalty = 0.0;
+  /// Largest difference in frames between features and targets; the
+  /// longer one is cut.
+  int32 length_tolerance = 5;
+  /// Fraction of utterances allowed to fail (bad dims, NaN, no targets)
+  /// before the run is an error.
+  double max_fail_frac = 0.0;
+  void Register(OptionsItf *opts);
+  void Validate() const;
+  std::string ToString() const;
+};
+
+/// Kaldi nnet1's train_scheduler.sh, as options.
+struct NewbobOptions {
+  int32 max_iters = 20;
+  int32 min_iters = 0;
+  int32 keep_lr_iters = 0;
+  double halving_factor = 0.5;
+  double start_halving_impr = 0.01;
+  double end_halving_impr = 0.001;
+  void Register(OptionsItf *opts);
+  void Validate() const;
+  std::string ToString() const;
+};
+
+/// Supplies the utterances of one pass over a data set.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  /// The next utterance; false at the end.  Errors in the data that affect
+  /// only this utterance are reported by returning it and letting the
+  /// caller check it; I/O failures throw.
+  virtual bool Next(std::string *key, MatrixF *feats, Posterior *targets) = 0;
+};
+
+/// Utterances from a feature table and a table of targets: per-frame class
+/// ids (int32 vectors, e.g. ali-to-pdf output) or Kaldi posteriors.  A key
+/// without targets is returned with empty targets (the caller warns).
+std::unique_ptr<FrameSource> NewTableFrameSource(
+    const std::string &feats_rspecifier, const std::string &targets_rspecifier,
+    bool targets_are_posteriors);
+
+/// A bounded buffer of frames (input-transformed features and targets)
+/// that is filled, shuffled in place and drained in minibatches.
+class FrameShuffleBuffer {
+ public:
+  FrameShuffleBuffer(int32 capacity, int32 dim, uint32 seed);
+  int32 NumFrames() const { return end_ - begin_; }
+  bool Full() const { return NumFrames() >= capacity_; }
+  /// Appends the first `num_frames` rows of feats and targets.
+  void Add(const MatrixF &feats, const Posterior &targets, int32 num_frames);
+  /// Fisher-Yates over the frames held (row swaps, no second copy).
+  void Shuffle();
+  /// Moves min(n, NumFrames()) frames from the front into the outputs.
+  void Take(int32 n, MatrixF *feats, FrameTargets *targets);
+
+ private:
+  void Reserve(int32 frames, int32 width);
+  int32 capacity_, dim_;
+  std::mt19937 rng_;
+  MatrixF feats_;
+  FrameTargets targets_;
+  int32 begin_ = 0, end_ = 0;
+};
+
+/// Outcome of one pass.
+struct EpochResult {
+  XentStats stats;
+  int32 num_done = 0, num_failed = 0;
+  double seconds = 0.0;
+  double FramesPerSecond() const {
+    return seconds > 0 ? stats.num_frames / seconds : 0.0;
+  }
+};
+
+/// One pass over `source`: with `train`, shuffled minibatch SGD at
+/// `learn_rate` (shuffle seeded by `seed`); otherwise evaluation in order.
+/// The network must end in <Softmax> or <LogSoftmax>.  `expected_frames`
+/// (0 if unknown) gives progress lines an ETA.  Throws if more than
+/// opts.max_fail_frac of the utterances fail.
+EpochResult RunXentEpoch(FrameSource *source, bool train,
+                         const NnetTrainOptions &opts, double learn_rate,
+                         uint32 seed, int64 expected_frames,
+                         Nnet<BaseFloat> *nnet);
+
+/// Where training stands; written to <dir>/state after every epoch so that a
+/// killed run resumes from the last epoch.
+struct NewbobState {
+  int32 iter = 0;           ///< epochs finished
+  double learn_rate = 0.0;  ///< for the next epoch
+  bool halving = false;
+  double loss = 0.0;        ///< held-out loss of the accepted model
+  std::string best_model;   ///< file name (inside the dir) of that model
+  bool done = false;
+  int64 train_frames = 0;   ///< frames of one training pass (for ETA)
+  void Write(const std::string &filename) const;
+  void Read(const std::string &filename);
+};
+
+/// Trains with the newbob schedule: after each epoch the model is kept if
+/// the held-out loss went down (else the epoch is rejected and the previous
+/// model restored); once the relative improvement falls below
+/// start_halving_impr the learning rate is multiplied by halving_factor
+/// every epoch, and training stops when, while halving, it falls below
+/// end_halving_impr (or after max_iters).  A rejected epoch counts as no
+/// improvement.  With `make_heldout` empty, trains max_iters epochs at a
+/// constant rate.  With a non-empty `dir`, models and state go there
+/// (nnet.iter<N>, state, curve.tsv: one line per epoch) and a run finds and
+/// resumes them.  *nnet holds the initial model and receives the best one.
+void TrainNewbob(const std::function<std::unique_ptr<FrameSource>()> &make_train,
+                 const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
+                 const NnetTrainOptions &opts, const NewbobOptions &newbob,
+                 const std::string &dir, Nnet<BaseFloat> *nnet);
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_NNET_NNET_TRAIN_H_
