@@ -5,7 +5,11 @@
 
 #include <cblas.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #include "base/log.h"
 
@@ -62,6 +66,29 @@ void SetBlasThreads(int32 num_threads) {
 }
 
 int32 GetBlasThreads() { return openblas_get_num_threads(); }
+
+std::string DescribeBlas() {
+  const char *core = openblas_get_corename();
+  return std::string("OpenBLAS ") + (core ? core : "?") + ", " +
+         std::to_string(GetBlasThreads()) + " thread(s)";
+}
+
+void PreferFastBlasKernels(char **argv) {
+  if (std::getenv("OPENBLAS_CORETYPE") || std::getenv("LIPKIT_NO_BLAS_REEXEC"))
+    return;
+  __builtin_cpu_init();
+  if (!(__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+        __builtin_cpu_supports("avx512cd")))
+    return;
+  const char *core = openblas_get_corename();
+  if (!core || (std::strcmp(core, "Haswell") != 0 && std::strcmp(core, "Zen") != 0))
+    return;
+  setenv("OPENBLAS_CORETYPE", "SkylakeX", 1);
+  execv("/proc/self/exe", argv);
+  // exec failed (no /proc?): carry on with the kernels already loaded.
+  unsetenv("OPENBLAS_CORETYPE");
+}
 
 double GaussRandom::Uniform() {
   // 53 random bits from two 32-bit draws; mt19937 output is fully specified.

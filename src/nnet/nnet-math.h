@@ -10,6 +10,7 @@
 #define LIPKIT_NNET_NNET_MATH_H_
 
 #include <random>
+#include <string>
 
 #include "base/types.h"
 #include "matrix/matrix-common.h"
@@ -37,6 +38,18 @@ void AddMatMat(Real alpha, const Matrix<Real> &a, bool trans_a,
 void SetBlasThreads(int32 num_threads);
 /// The number of threads OpenBLAS currently uses.
 int32 GetBlasThreads();
+/// "OpenBLAS <kernel core>, <n> thread(s)", for log lines.
+std::string DescribeBlas();
+
+/// OpenBLAS 0.3.21 (Debian 12) does not recognise AMD Zen 4 and falls back
+/// to its AVX2 ("Haswell"/"Zen") kernels, which reach half the SGEMM rate of
+/// its AVX-512 ("SkylakeX") kernels on the same chip.  The kernel set is
+/// chosen when the library loads, from OPENBLAS_CORETYPE, so this function,
+/// called first thing in main(), re-executes the program with
+/// OPENBLAS_CORETYPE=SkylakeX when the CPU has AVX-512 (F, BW, DQ, VL, CD),
+/// OpenBLAS picked an AVX2 core and neither OPENBLAS_CORETYPE nor
+/// LIPKIT_NO_BLAS_REEXEC is set.  Otherwise (or if exec fails) it returns.
+void PreferFastBlasKernels(char **argv);
 
 /// Standard-normal numbers from a seeded mt19937 by the Box-Muller
 /// transform, so that a seed gives the same model with any C++ library

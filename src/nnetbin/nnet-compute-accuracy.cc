@@ -5,11 +5,13 @@
 #include <iostream>
 
 #include "base/log.h"
+#include "nnet/nnet-math.h"
 #include "nnet/nnet-train.h"
 #include "util/parse-options.h"
 
 int main(int argc, char *argv[]) {
   using namespace lipkit;
+  PreferFastBlasKernels(argv);
   try {
     const char *usage =
         "Frame accuracy and cross-entropy of a network against alignments\n"
@@ -44,7 +46,7 @@ int main(int argc, char *argv[]) {
     std::unique_ptr<FrameSource> src =
         NewTableFrameSource(po.GetArg(2), po.GetArg(3), target_type == "post");
     EpochResult r = RunXentEpoch(src.get(), false, opts, 0.0, 0, 0, &nnet);
-    std::printf("frames %lld correct %lld accuracy %.2f xent %.6f\n",
+    std::printf("frames %lld correct %lld accuracy %.2f xent %.4f\n",
                 static_cast<long long>(r.stats.num_frames),
                 static_cast<long long>(r.stats.correct),
                 100.0 * r.stats.Accuracy(), r.stats.AvgLoss());

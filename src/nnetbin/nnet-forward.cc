@@ -7,6 +7,8 @@
 #include <iostream>
 
 #include "base/log.h"
+#include "base/timer.h"
+#include "nnet/nnet-math.h"
 #include "matrix/table-types.h"
 #include "nnet/nnet-nnet.h"
 #include "nnet/nnet-utils.h"
@@ -14,6 +16,7 @@
 
 int main(int argc, char *argv[]) {
   using namespace lipkit;
+  PreferFastBlasKernels(argv);
   try {
     const char *usage =
         "Run a network on features: posteriors, log-posteriors, pseudo\n"
@@ -77,6 +80,7 @@ int main(int argc, char *argv[]) {
     BaseFloatMatrixWriter writer(po.GetArg(3));
     int64 num_done = 0, num_err = 0, frames = 0;
     MatrixF out;
+    double compute_sec = 0.0;
     for (; !reader.Done(); reader.Next()) {
       const std::string &key = reader.Key();
       const MatrixF &feats = reader.Value();
@@ -91,7 +95,9 @@ int main(int argc, char *argv[]) {
         num_err++;
         continue;
       }
+      Timer timer;
       nnet.Feedforward(feats, &out);
+      compute_sec += timer.Elapsed();
       if (prior) {
         if (!log_output) out = out.array().max(1e-20f).log().matrix();
         prior->SubtractOnLogPost(&out);
@@ -107,7 +113,9 @@ int main(int argc, char *argv[]) {
     bool ok = reader.Close();
     ok = writer.Close() && ok;
     LK_LOG << "Forwarded " << num_done << " utterances (" << frames
-           << " frames), " << num_err << " failed";
+           << " frames, " << static_cast<int64>(compute_sec > 0 ? frames / compute_sec : 0)
+           << " frames/s in the network, " << DescribeBlas() << "), " << num_err
+           << " failed";
     return (ok && num_err == 0 && num_done > 0) ? 0 : 1;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';

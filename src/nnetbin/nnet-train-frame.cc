@@ -4,11 +4,13 @@
 #include <iostream>
 
 #include "base/log.h"
+#include "nnet/nnet-math.h"
 #include "nnet/nnet-train.h"
 #include "util/parse-options.h"
 
 int main(int argc, char *argv[]) {
   using namespace lipkit;
+  PreferFastBlasKernels(argv);
   try {
     const char *usage =
         "Train a network with frame-level cross-entropy: shuffled minibatch\n"
@@ -57,7 +59,7 @@ int main(int argc, char *argv[]) {
     Nnet<BaseFloat> nnet;
     nnet.Read(po.GetArg(1));
     LK_LOG << "Training with " << opts.ToString() << " " << newbob.ToString()
-           << " --num-threads=" << num_threads;
+           << " --num-threads=" << num_threads << " (" << DescribeBlas() << ")";
     auto make_train = [&]() { return NewTableFrameSource(feats, targets, post); };
     std::function<std::unique_ptr<FrameSource>()> make_cv;
     if (!cv_feats.empty())
