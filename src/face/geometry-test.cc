@@ -3,6 +3,7 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "face/geometry.h"
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <unistd.h>
 

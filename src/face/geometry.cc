@@ -33,19 +33,19 @@ Mat3 RotationFromVector(const Vec3 &rvec) {
 }
 
 Vec3 VectorFromRotation(const Mat3 &r) {
-  double c = std::max(-1.0, std::min(1.0, 0.5 * (r.trace() - 1.0)));
-  double theta = std::acos(c);
   Vec3 axis(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  // atan2 keeps the angle accurate near 0 and pi, where acos is not.
+  double theta = std::atan2(0.5 * axis.norm(), 0.5 * (r.trace() - 1.0));
   if (theta < 1e-6) return 0.5 * axis;
   if (M_PI - theta < 1e-4) {
     // Near pi the antisymmetric part vanishes; take the axis from the
-    // symmetric part, R + I = 2 a a^T, using its largest column.
-    Mat3 s = 0.5 * (r + Mat3::Identity());
+    // symmetric part, (R + R^T)/2 - cos(theta) I = (1 - cos(theta)) a a^T.
+    double c = std::cos(theta);
+    Mat3 s = 0.5 * (r + r.transpose()) - c * Mat3::Identity();
     int k = 0;
     for (int i = 1; i < 3; ++i)
       if (s(i, i) > s(k, k)) k = i;
-    Vec3 a = s.col(k) / std::sqrt(std::max(s(k, k), 1e-12));
-    a.normalize();
+    Vec3 a = s.col(k).normalized();
     if (a.dot(axis) < 0) a = -a;
     return theta * a;
   }
