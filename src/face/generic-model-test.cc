@@ -35,7 +35,7 @@ TEST(GenericModel, HasTheArkitShapesAndValidMesh) {
   EXPECT_EQ(m.NumShapes(), 51);
   EXPECT_EQ(m.Names()[0], "eyeBlinkLeft");
   EXPECT_EQ(m.Names()[50], "noseSneerRight");
-  EXPECT_EQ(m.NumLandmarks(), 70);
+  EXPECT_EQ(m.NumLandmarks(), 78);
   EXPECT_GT(m.NumVertices(), 2000);
   EXPECT_LT(m.NumVertices(), 6000);
   m.Check();

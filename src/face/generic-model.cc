@@ -503,6 +503,11 @@ void MakeGenericModel(const std::vector<std::string> &names,
   lms.push_back(nearest(kMouthHalfW, kMouthY, kSurface));
   lms.push_back(nearest(-kEyeX, kEyeY, kSurface));  // pupils
   lms.push_back(nearest(kEyeX, kEyeY, kSurface));
+  for (int side : {-1, +1})  // iris contour: right, top, left, bottom
+    for (int32 k = 0; k < 4; ++k) {
+      double a = 0.5 * M_PI * k;
+      lms.push_back(nearest(side * kEyeX + 4.5 * std::cos(a), kEyeY + 3.5 * std::sin(a), kSurface));
+    }
   model->SetMesh(neutral, tris);
   model->SetShapes(deltas, names);
   model->SetLandmarks(lms);

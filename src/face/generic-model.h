@@ -4,8 +4,8 @@
 // The generic model is built, deterministically, by code: a face surface
 // (an ellipsoidal mask with nose, eye sockets, eyes, brows, cheekbones,
 // lips, chin and a mouth slit whose lips can part), a mouth cavity behind
-// the lips, per-vertex albedo, 70 landmark vertices (jaw contour, brows,
-// nose, eyes, pupils, outer and inner lips), and one blendshape per ARKit
+// the lips, per-vertex albedo, 78 landmark vertices (jaw contour, brows,
+// nose, eyes, pupils and irises, outer and inner lips), and one blendshape per ARKit
 // name, each a deformation field over named regions (the jaw rotates about
 // a hinge, lip corners are pulled, lids close, ...).  Which shapes are made
 // and in what order comes from a names file; a name the generator has no
