@@ -1,0 +1,100 @@
+// hmm/training-graph.h -- per-utterance alignment graphs built from a
+// transcript, a lexicon and the transition model, without FSTs.
+//
+// A graph's nodes are emitting HMM-state instances.  Every arc carries a
+// transition-id and a log weight (graph weight: lexicon, optional silence
+// and scaled transition log-probabilities) and leads to another node or to
+// the end of the utterance.  Following Kaldi, frame t is emitted by the
+// node the path is in at frame t, and the alignment records the
+// transition-id of the arc taken out of it, so ali-to-pdf of frame t is
+// the pdf of that node.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_HMM_TRAINING_GRAPH_H_
+#define LIPKIT_HMM_TRAINING_GRAPH_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "base/types.h"
+#include "hmm/transition-model.h"
+#include "util/options-itf.h"
+
+namespace lipkit {
+
+/// Pronunciations by word id, read from Kaldi's lang/phones/align_lexicon.int
+/// ("<word-id> <word-id> <phone-id> ...", one pronunciation a line; entries
+/// for word 0, Kaldi's <eps> silence entry, are ignored).
+class Lexicon {
+ public:
+  void Read(const std::string &rxfilename);
+  void AddPronunciation(int32 word, const std::vector<int32> &phones);
+  /// Null if the word has no pronunciation.
+  const std::vector<std::vector<int32>> *Pronunciations(int32 word) const;
+  size_t NumWords() const { return prons_.size(); }
+
+ private:
+  std::map<int32, std::vector<std::vector<int32>>> prons_;
+};
+
+struct TrainingGraphOptions {
+  float transition_scale = 1.0f;  ///< scale on non-self-loop log-probs
+  float self_loop_scale = 1.0f;   ///< scale on self-loop log-probs
+  int32 optional_silence = 0;     ///< phone id; 0 means no optional silence
+  float sil_prob = 0.5f;          ///< probability of silence between words
+  void Register(OptionsItf *opts);
+  void Validate() const;
+};
+
+struct AlignGraph {
+  static constexpr int32 kFinal = -1;
+  struct Arc {
+    int32 dest;    ///< node, or kFinal
+    int32 tid;     ///< transition-id (the frame's label)
+    float weight;  ///< log weight
+  };
+  /// Column of each node's pdf in `pdfs` (the likelihood matrix columns).
+  std::vector<int32> node_col;
+  /// Distinct pdfs used, in column order.
+  std::vector<int32> pdfs;
+  /// Outgoing arcs per node.
+  std::vector<std::vector<Arc>> arcs;
+  /// Entry nodes with their log weights (no frame consumed).
+  std::vector<std::pair<int32, float>> start;
+  int32 NumNodes() const { return static_cast<int32>(arcs.size()); }
+  /// Fewest frames of any complete path (0 if the graph has none).
+  int32 MinFrames() const;
+  /// Adds a node for pdf `pdf`, returning its index.
+  int32 AddNode(int32 pdf);
+};
+
+/// Builds the graph of `words` (word ids): each word by any of its
+/// pronunciations, optional silence (with probability sil_prob) before the
+/// first word, between words and after the last.  Returns false with
+/// *error set if a word has no pronunciation or a phone no topology.
+bool BuildTrainingGraph(const TransitionModel &trans_model,
+                        const Lexicon &lexicon,
+                        const std::vector<int32> &words,
+                        const TrainingGraphOptions &opts, AlignGraph *graph,
+                        std::string *error);
+
+/// Builds the graph of a phone sequence with no alternatives (for tests and
+/// for equal alignment).
+void BuildLinearPhoneGraph(const TransitionModel &trans_model,
+                           const std::vector<int32> &phones,
+                           const TrainingGraphOptions &opts,
+                           AlignGraph *graph);
+
+/// Kaldi's align-equal: the phones of the first pronunciation of each word,
+/// no optional silence, each phone through its states 0, 1, ..., n-1 when
+/// the topology allows it (else its shortest path), frames shared as
+/// equally as possible between the states.  False with *error set if a
+/// word is unknown or there are fewer frames than states.
+bool EqualAlign(const TransitionModel &trans_model, const Lexicon &lexicon,
+                const std::vector<int32> &words, int32 num_frames,
+                std::vector<int32> *alignment, std::string *error);
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_HMM_TRAINING_GRAPH_H_

@@ -1,0 +1,254 @@
+// hmm/transition-model.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include "hmm/transition-model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "base/log.h"
+#include "matrix/kaldi-matrix.h"
+#include "util/io-funcs.h"
+
+namespace lipkit {
+
+void MleTransitionUpdateConfig::Register(OptionsItf *opts) {
+  opts->Register("transition-floor", &floor,
+                 "Floor for transition probabilities");
+  opts->Register("transition-min-count", &mincount,
+                 "Minimum count of a transition-state for its probabilities "
+                 "to be re-estimated");
+}
+
+TransitionModel::TransitionModel(const ContextDependency &ctx_dep,
+                                 const HmmTopology &topo)
+    : topo_(topo) {
+  if (ctx_dep.ContextWidth() != 1)
+    LK_ERR << "TransitionModel: only context-independent trees (width 1) "
+           << "are supported here; the tree has width "
+           << ctx_dep.ContextWidth();
+  for (int32 phone : topo.GetPhones()) {
+    const HmmTopology::TopologyEntry &entry = topo.TopologyForPhone(phone);
+    for (int32 s = 0; s + 1 < static_cast<int32>(entry.size()); ++s) {
+      int32 pdf;
+      if (!ctx_dep.Compute({phone}, entry[s].pdf_class, &pdf))
+        LK_ERR << "TransitionModel: the tree has no pdf for phone " << phone
+               << ", pdf class " << entry[s].pdf_class;
+      tuples_.push_back({phone, s, pdf});
+    }
+  }
+  std::sort(tuples_.begin(), tuples_.end());
+  ComputeDerived();
+  InitProbsFromTopo();
+}
+
+TransitionModel::TransitionModel(const HmmTopology &topo,
+                                 std::vector<Tuple> tuples)
+    : topo_(topo), tuples_(std::move(tuples)) {
+  std::sort(tuples_.begin(), tuples_.end());
+  tuples_.erase(std::unique(tuples_.begin(), tuples_.end()), tuples_.end());
+  ComputeDerived();
+  InitProbsFromTopo();
+}
+
+void TransitionModel::ComputeDerived() {
+  int32 num_ts = static_cast<int32>(tuples_.size());
+  state2id_.assign(num_ts + 2, 0);
+  id2state_.assign(1, 0);
+  num_pdfs_ = 0;
+  int32 cur = 1;
+  for (int32 ts = 1; ts <= num_ts; ++ts) {
+    const Tuple &t = tuples_[ts - 1];
+    const HmmTopology::TopologyEntry &entry = topo_.TopologyForPhone(t.phone);
+    if (t.hmm_state < 0 || t.hmm_state + 1 >= static_cast<int32>(entry.size()))
+      LK_ERR << "TransitionModel: phone " << t.phone << " has no emitting "
+             << "hmm-state " << t.hmm_state;
+    if (t.pdf < 0) LK_ERR << "TransitionModel: negative pdf id " << t.pdf;
+    state2id_[ts] = cur;
+    int32 n = static_cast<int32>(entry[t.hmm_state].transitions.size());
+    for (int32 i = 0; i < n; ++i) id2state_.push_back(ts);
+    cur += n;
+    num_pdfs_ = std::max(num_pdfs_, t.pdf + 1);
+  }
+  state2id_[num_ts + 1] = cur;
+}
+
+void TransitionModel::InitProbsFromTopo() {
+  log_probs_.setZero(NumTransitionIds() + 1);
+  for (int32 ts = 1; ts <= NumTransitionStates(); ++ts) {
+    const Tuple &t = tuples_[ts - 1];
+    const auto &trans = topo_.TopologyForPhone(t.phone)[t.hmm_state].transitions;
+    for (size_t i = 0; i < trans.size(); ++i)
+      log_probs_[state2id_[ts] + i] = std::log(trans[i].second);
+  }
+}
+
+int32 TransitionModel::TupleToTransitionState(int32 phone, int32 hmm_state,
+                                              int32 pdf) const {
+  Tuple t{phone, hmm_state, pdf};
+  auto it = std::lower_bound(tuples_.begin(), tuples_.end(), t);
+  if (it == tuples_.end() || !(*it == t)) return -1;
+  return static_cast<int32>(it - tuples_.begin()) + 1;
+}
+
+int32 TransitionModel::PairToTransitionId(int32 ts, int32 trans_index) const {
+  LK_ASSERT(ts >= 1 && ts <= NumTransitionStates());
+  LK_ASSERT(trans_index >= 0 && trans_index < NumTransitionIndices(ts));
+  return state2id_[ts] + trans_index;
+}
+
+int32 TransitionModel::NumTransitionIndices(int32 ts) const {
+  return state2id_[ts + 1] - state2id_[ts];
+}
+
+int32 TransitionModel::TransitionIdToTransitionIndex(int32 tid) const {
+  return tid - state2id_[id2state_[tid]];
+}
+
+int32 TransitionModel::TransitionIdToDestState(int32 tid) const {
+  const Tuple &t = tuples_[id2state_[tid] - 1];
+  return topo_.TopologyForPhone(t.phone)[t.hmm_state]
+      .transitions[TransitionIdToTransitionIndex(tid)]
+      .first;
+}
+
+bool TransitionModel::IsSelfLoop(int32 tid) const {
+  return TransitionIdToDestState(tid) == TransitionIdToHmmState(tid);
+}
+
+bool TransitionModel::IsFinal(int32 tid) const {
+  int32 phone = TransitionIdToPhone(tid);
+  return TransitionIdToDestState(tid) + 1 ==
+         static_cast<int32>(topo_.TopologyForPhone(phone).size());
+}
+
+int32 TransitionModel::SelfLoopOf(int32 ts) const {
+  for (int32 tid = state2id_[ts]; tid < state2id_[ts + 1]; ++tid)
+    if (IsSelfLoop(tid)) return tid;
+  return 0;
+}
+
+float TransitionModel::GetSelfLoopLogProb(int32 ts) const {
+  int32 tid = SelfLoopOf(ts);
+  return tid ? log_probs_[tid] : -std::numeric_limits<float>::infinity();
+}
+
+float TransitionModel::GetTransitionLogProbIgnoringSelfLoops(int32 tid) const {
+  int32 ts = id2state_[tid];
+  int32 self = SelfLoopOf(ts);
+  if (!self) return log_probs_[tid];
+  LK_ASSERT(tid != self);
+  double p_self = std::exp(static_cast<double>(log_probs_[self]));
+  return log_probs_[tid] - static_cast<float>(std::log1p(-std::min(p_self, 1.0 - 1e-10)));
+}
+
+void TransitionModel::MleUpdate(const VectorD &stats,
+                                const MleTransitionUpdateConfig &cfg,
+                                double *objf_impr, double *count) {
+  if (stats.size() != NumTransitionIds() + 1)
+    LK_ERR << "TransitionModel::MleUpdate: stats have dimension "
+           << stats.size() << ", expected " << NumTransitionIds() + 1;
+  *objf_impr = 0.0;
+  *count = 0.0;
+  for (int32 ts = 1; ts <= NumTransitionStates(); ++ts) {
+    int32 n = NumTransitionIndices(ts), first = state2id_[ts];
+    double tcount = stats.segment(first, n).sum();
+    *count += tcount;
+    if (tcount < cfg.mincount || n == 1) continue;
+    std::vector<double> p(n);
+    for (int32 i = 0; i < n; ++i)
+      p[i] = std::max(stats[first + i] / tcount, static_cast<double>(cfg.floor));
+    double sum = 0.0;
+    for (double x : p) sum += x;
+    for (int32 i = 0; i < n; ++i) {
+      double newlp = std::log(p[i] / sum);
+      *objf_impr += stats[first + i] * (newlp - log_probs_[first + i]);
+      log_probs_[first + i] = static_cast<float>(newlp);
+    }
+  }
+}
+
+void TransitionModel::Read(std::istream &is, bool binary) {
+  ExpectToken(is, binary, "<TransitionModel>");
+  topo_.Read(is, binary);
+  std::string token;
+  ReadToken(is, binary, &token);
+  if (token != "<Triples>")
+    LK_ERR << "TransitionModel: expected <Triples>, got " << token
+           << " (models with separate forward and self-loop pdfs are not "
+           << "supported)";
+  int32 n;
+  ReadBasicType(is, binary, &n);
+  if (n < 0 || n > (1 << 26)) LK_ERR << "TransitionModel: bad size " << n;
+  tuples_.resize(n);
+  for (Tuple &t : tuples_) {
+    ReadBasicType(is, binary, &t.phone);
+    ReadBasicType(is, binary, &t.hmm_state);
+    ReadBasicType(is, binary, &t.pdf);
+  }
+  ExpectToken(is, binary, "</Triples>");
+  for (int32 i = 1; i < n; ++i)
+    if (!(tuples_[i - 1] < tuples_[i]))
+      LK_ERR << "TransitionModel: triples are not sorted and unique";
+  ComputeDerived();
+  ExpectToken(is, binary, "<LogProbs>");
+  ReadKaldiVector(is, binary, &log_probs_);
+  ExpectToken(is, binary, "</LogProbs>");
+  ExpectToken(is, binary, "</TransitionModel>");
+  if (log_probs_.size() != NumTransitionIds() + 1)
+    LK_ERR << "TransitionModel: " << log_probs_.size()
+           << " log-probabilities, expected " << NumTransitionIds() + 1;
+}
+
+void TransitionModel::Write(std::ostream &os, bool binary) const {
+  WriteToken(os, binary, "<TransitionModel>");
+  if (!binary) os << "\n";
+  topo_.Write(os, binary);
+  WriteToken(os, binary, "<Triples>");
+  WriteBasicType(os, binary, static_cast<int32>(tuples_.size()));
+  if (!binary) os << "\n";
+  for (const Tuple &t : tuples_) {
+    WriteBasicType(os, binary, t.phone);
+    WriteBasicType(os, binary, t.hmm_state);
+    WriteBasicType(os, binary, t.pdf);
+    if (!binary) os << "\n";
+  }
+  WriteToken(os, binary, "</Triples>");
+  if (!binary) os << "\n";
+  WriteToken(os, binary, "<LogProbs>");
+  if (!binary) os << "\n";
+  WriteKaldiVector(os, binary, log_probs_);
+  WriteToken(os, binary, "</LogProbs>");
+  if (!binary) os << "\n";
+  WriteToken(os, binary, "</TransitionModel>");
+  if (!binary) os << "\n";
+}
+
+bool SplitToPhones(const TransitionModel &trans_model,
+                   const std::vector<int32> &alignment,
+                   std::vector<std::vector<int32>> *split) {
+  split->clear();
+  std::vector<int32> cur;
+  for (int32 tid : alignment) {
+    if (!trans_model.IsTransitionId(tid)) return false;
+    if (!cur.empty() &&
+        trans_model.TransitionIdToPhone(tid) !=
+            trans_model.TransitionIdToPhone(cur.back()))
+      return false;  // a phone changed without passing its final state
+    if (cur.empty() && trans_model.TransitionIdToHmmState(tid) != 0)
+      return false;  // a phone must start in its entry state
+    cur.push_back(tid);
+    if (trans_model.IsFinal(tid)) {
+      split->push_back(cur);
+      cur.clear();
+    }
+  }
+  if (!cur.empty()) {
+    split->push_back(cur);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace lipkit
