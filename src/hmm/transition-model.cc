@@ -1,6 +1,10 @@
 // hmm/transition-model.cc
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
+
+// GCC 12 with AVX-512 reports false -Wmaybe-uninitialized inside Eigen's
+// vectorised reductions (sum of a double segment in MleUpdate).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "hmm/transition-model.h"
 
 #include <algorithm>

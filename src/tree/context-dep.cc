@@ -7,6 +7,7 @@
 
 #include "base/log.h"
 #include "util/io-funcs.h"
+#include "util/kaldi-io.h"
 
 namespace lipkit {
 
@@ -185,6 +186,18 @@ void ContextDependency::Write(std::ostream &os, bool binary) const {
   EventMap::Write(os, binary, to_pdf_.get());
   WriteToken(os, binary, "EndContextDependency");
   if (!binary) os << "\n";
+}
+
+void ReadContextDependency(const std::string &rxfilename,
+                           ContextDependency *ctx_dep) {
+  bool binary;
+  Input in(rxfilename, &binary);
+  try {
+    ctx_dep->Read(in.Stream(), binary);
+  } catch (const Error &e) {
+    LK_ERR << "Reading tree " << PrintableRxfilename(rxfilename) << ": "
+           << e.message();
+  }
 }
 
 ContextDependency MonophoneContextDependency(

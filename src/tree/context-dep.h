@@ -19,6 +19,7 @@
 #include <istream>
 #include <memory>
 #include <ostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -79,6 +80,11 @@ class ContextDependency {
   int32 n_ = 1, p_ = 0;
   std::unique_ptr<EventMap> to_pdf_;
 };
+
+/// Reads a tree file (binary or text, Kaldi's header detection); throws
+/// naming the file on error.
+void ReadContextDependency(const std::string &rxfilename,
+                           ContextDependency *ctx_dep);
 
 /// Kaldi's monophone tree: each set of phones in `phone_sets` (a phone
 /// alone or phones that share pdfs, e.g. silence variants) gets its own

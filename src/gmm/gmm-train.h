@@ -1,0 +1,63 @@
+// gmm/gmm-train.h -- the steps of GMM-HMM training that the programs share:
+// flat-start initialisation and forced alignment of one utterance.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_GMM_GMM_TRAIN_H_
+#define LIPKIT_GMM_GMM_TRAIN_H_
+
+#include <string>
+#include <vector>
+
+#include "gmm/am-diag-gmm.h"
+#include "hmm/hmm-align.h"
+#include "hmm/training-graph.h"
+#include "tree/context-dep.h"
+
+namespace lipkit {
+
+/// Global mean and variance of features, accumulated in double.
+class FeatureMoments {
+ public:
+  void Accumulate(const MatrixF &feats);
+  int64 Count() const { return count_; }
+  int32 Dim() const { return static_cast<int32>(sum_.size()); }
+  /// Mean and (biased) variance; throws if nothing was accumulated.
+  void Get(VectorD *mean, VectorD *var) const;
+
+ private:
+  VectorD sum_, sumsq_;
+  int64 count_ = 0;
+};
+
+/// Kaldi's gmm-init-mono: the monophone tree (one pdf per pdf class of
+/// each phone, or of each set in shared_phones), the transition model
+/// with the topology's probabilities, and one Gaussian per pdf with the
+/// given mean and variance.  Phones of the topology not in any set of
+/// shared_phones get their own pdfs.
+void InitMonophoneModel(const HmmTopology &topo,
+                        const std::vector<std::vector<int32>> &shared_phones,
+                        const VectorD &mean, const VectorD &var,
+                        ContextDependency *tree, TransitionModel *trans_model,
+                        AmDiagGmm *am);
+
+/// Reads Kaldi's phone-sets file (one set of phone ids per line).
+void ReadPhoneSets(const std::string &rxfilename,
+                   std::vector<std::vector<int32>> *sets);
+
+enum class AlignStatus { kOk, kUnknownWord, kTooShort, kNoPath };
+
+/// Forced alignment of one utterance: builds the graph of `words`, checks
+/// it fits in the frames, and runs Viterbi with beam and retry beam.
+/// *message explains a failure; *retried is set if the retry beam was used.
+AlignStatus AlignUtterance(const TransitionModel &trans_model,
+                           const AmDiagGmm &am, const Lexicon &lexicon,
+                           const TrainingGraphOptions &graph_opts,
+                           const AlignConfig &align_config,
+                           float acoustic_scale, const MatrixF &feats,
+                           const std::vector<int32> &words,
+                           std::vector<int32> *alignment, double *score,
+                           bool *retried, std::string *message);
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_GMM_GMM_TRAIN_H_

@@ -1,0 +1,113 @@
+// gmmbin/gmm-align.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include <iostream>
+
+#include "base/log.h"
+#include "base/timer.h"
+#include "gmm/gmm-train.h"
+#include "matrix/table-types.h"
+#include "util/parse-options.h"
+#include "util/table-types.h"
+
+int main(int argc, char *argv[]) {
+  using namespace lipkit;
+  try {
+    const char *usage =
+        "Forced alignment with a GMM-HMM: builds each utterance's graph from\n"
+        "its transcript and the lexicon (optional silence between words),\n"
+        "then Viterbi with --beam and, on failure, --retry-beam.\n"
+        "\n"
+        "Usage: gmm-align [options] <tree-in> <model-in> <lexicon-in> "
+        "<features-rspecifier> <transcriptions-rspecifier> "
+        "<alignments-wspecifier>\n"
+        " <lexicon-in> is lang/phones/align_lexicon.int; transcriptions are "
+        "word ids.\n"
+        "e.g.: gmm-align --optional-silence=1 $DATA/gmm/tree $DATA/gmm/1.mdl "
+        "$DATA/gmm/lang/phones/align_lexicon.int ark:$DATA/gmm/feats.ark "
+        "ark:$DATA/gmm/text.int ark,t:-\n";
+    ParseOptions po(usage);
+    TrainingGraphOptions graph_opts;
+    AlignConfig align_config;
+    float acoustic_scale = 1.0f, max_fail_frac = 0.0f;
+    graph_opts.Register(&po);
+    align_config.Register(&po);
+    po.Register("acoustic-scale", &acoustic_scale,
+                "Scaling factor for acoustic likelihoods");
+    po.Register("max-fail-frac", &max_fail_frac,
+                "Exit with success if at most this fraction of utterances "
+                "failed");
+    po.Read(argc, argv);
+    if (po.NumArgs() != 6) {
+      po.PrintUsage();
+      return 1;
+    }
+    graph_opts.Validate();
+    align_config.Validate();
+    ContextDependency tree;
+    ReadContextDependency(po.GetArg(1), &tree);
+    TransitionModel trans_model;
+    AmDiagGmm am;
+    ReadGmmModel(po.GetArg(2), &trans_model, &am);
+    if (tree.NumPdfs() != am.NumPdfs())
+      LK_ERR << "The tree " << po.GetArg(1) << " has " << tree.NumPdfs()
+             << " pdfs, the model " << am.NumPdfs();
+    Lexicon lexicon;
+    lexicon.Read(po.GetArg(3));
+    const std::string feats_rspec = po.GetArg(4);
+    SequentialBaseFloatMatrixReader feature_reader(feats_rspec);
+    RandomAccessInt32VectorReader transcript_reader(po.GetArg(5));
+    Int32VectorWriter writer(po.GetArg(6));
+    int64 num_done = 0, num_err = 0, num_retried = 0, frames = 0;
+    double tot_like = 0.0;
+    Timer timer;
+    for (; !feature_reader.Done(); feature_reader.Next()) {
+      const std::string &key = feature_reader.Key();
+      const MatrixF &feats = feature_reader.Value();
+      if (feats.cols() != am.Dim())
+        LK_ERR << "Features for utterance " << key << " in " << feats_rspec
+               << " have dimension " << feats.cols() << ", the model expects "
+               << am.Dim();
+      if (!transcript_reader.HasKey(key)) {
+        LK_WARN << "No transcript for utterance " << key;
+        ++num_err;
+        continue;
+      }
+      std::vector<int32> ali;
+      double score;
+      bool retried;
+      std::string message;
+      AlignStatus status = AlignUtterance(
+          trans_model, am, lexicon, graph_opts, align_config, acoustic_scale,
+          feats, transcript_reader.Value(key), &ali, &score, &retried, &message);
+      if (retried) {
+        ++num_retried;
+        LK_WARN << "Retried utterance " << key << " with beam "
+                << align_config.retry_beam;
+      }
+      if (status != AlignStatus::kOk) {
+        LK_WARN << "Skipping utterance " << key << ": " << message;
+        ++num_err;
+        continue;
+      }
+      writer.Write(key, ali);
+      tot_like += score;
+      frames += feats.rows();
+      ++num_done;
+    }
+    bool ok = feature_reader.Close();
+    ok = writer.Close() && ok;
+    double secs = timer.Elapsed();
+    LK_LOG << "Done " << num_done << ", errors on " << num_err << ", retried "
+           << num_retried << "; average score per frame "
+           << (frames ? tot_like / frames : 0.0) << " over " << frames
+           << " frames (" << (secs > 0 ? frames / secs : 0.0)
+           << " frames per second).";
+    int64 total = num_done + num_err;
+    bool within = num_err <= max_fail_frac * total;
+    return (ok && num_done > 0 && within) ? 0 : 1;
+  } catch (const std::exception &e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,3 @@
+# hmmbin: alignment tools (ali-to-pdf, ali-to-phones, show-alignments,
+# ali-resample).
+BIN_LIBS_hmmbin := hmm tree matrix util base
