@@ -14,6 +14,8 @@
 #include <queue>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include "base/log.h"
 #include "util/io-funcs.h"
 #include "util/kaldi-io.h"
@@ -239,7 +241,11 @@ void ReadGmmModel(const std::string &rxfilename, TransitionModel *trans_model,
 
 void WriteKaldiObjectAtomic(const std::string &wxfilename, bool binary,
                             const std::function<void(std::ostream &)> &write) {
-  if (ClassifyWxfilename(wxfilename) == OutputType::kFile) {
+  // Only a regular file (or a new one) is replaced by rename; /dev/null or
+  // a named pipe must be written in place.
+  struct stat st;
+  bool regular_or_new = ::stat(wxfilename.c_str(), &st) != 0 || S_ISREG(st.st_mode);
+  if (ClassifyWxfilename(wxfilename) == OutputType::kFile && regular_or_new) {
     std::ostringstream os;
     InitKaldiOutputStream(os, binary);
     write(os);

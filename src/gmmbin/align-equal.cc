@@ -24,9 +24,8 @@ int main(int argc, char *argv[]) {
         "<alignments-wspecifier>\n"
         " <lexicon-in> is lang/phones/align_lexicon.int; transcriptions are "
         "word ids.\n"
-        "e.g.: align-equal $DATA/gmm/tree $DATA/gmm/0.mdl "
-        "$DATA/gmm/lang/phones/align_lexicon.int ark:$DATA/gmm/feats.ark "
-        "ark:$DATA/gmm/text.int ark,t:-\n";
+        "e.g.: align-equal tree 0.mdl lang/phones/align_lexicon.int "
+        "ark:feats.ark ark:text.int ark,t:-\n";
     ParseOptions po(usage);
     float max_fail_frac = 0.0f;
     po.Register("max-fail-frac", &max_fail_frac,

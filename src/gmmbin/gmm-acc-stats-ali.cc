@@ -20,8 +20,8 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: gmm-acc-stats-ali [options] <model-in> <feature-rspecifier> "
         "<alignments-rspecifier> <stats-out>\n"
-        "e.g.: gmm-acc-stats-ali $DATA/gmm/0.mdl ark:$DATA/gmm/feats.ark "
-        "ark:$DATA/gmm/ali_equal.ark $OUT/0.acc\n";
+        "e.g.: gmm-acc-stats-ali 0.mdl ark:feats.ark ark:ali_equal.ark "
+        "/tmp/0.acc\n";
     ParseOptions po(usage);
     bool binary = true;
     float max_fail_frac = 0.0f;

@@ -23,9 +23,9 @@ int main(int argc, char *argv[]) {
         "<alignments-wspecifier>\n"
         " <lexicon-in> is lang/phones/align_lexicon.int; transcriptions are "
         "word ids.\n"
-        "e.g.: gmm-align --optional-silence=1 $DATA/gmm/tree $DATA/gmm/1.mdl "
-        "$DATA/gmm/lang/phones/align_lexicon.int ark:$DATA/gmm/feats.ark "
-        "ark:$DATA/gmm/text.int ark,t:-\n";
+        "e.g.: gmm-align --optional-silence=1 --beam=10 --retry-beam=40 "
+        "--acoustic-scale=0.1 --self-loop-scale=0.1 tree 1.mdl "
+        "lang/phones/align_lexicon.int ark:feats.ark ark:text.int ark,t:-\n";
     ParseOptions po(usage);
     TrainingGraphOptions graph_opts;
     AlignConfig align_config;

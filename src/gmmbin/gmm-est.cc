@@ -19,7 +19,7 @@ int main(int argc, char *argv[]) {
         "variance flooring), then optionally mixing up by splitting.\n"
         "\n"
         "Usage: gmm-est [options] <model-in> <stats-in> <model-out>\n"
-        "e.g.: gmm-est --mix-up=20 $DATA/gmm/0.mdl $DATA/gmm/0.acc $OUT/1.mdl\n";
+        "e.g.: gmm-est --mix-up=150 0.mdl 0.acc /tmp/1.mdl\n";
     ParseOptions po(usage);
     bool binary = true;
     int32 mixup = 0;

@@ -14,7 +14,7 @@ int main(int argc, char *argv[]) {
         "Print the sizes of a GMM-HMM model file.\n"
         "\n"
         "Usage: gmm-info [options] <model-in>\n"
-        "e.g.: gmm-info $DATA/gmm/1.mdl\n";
+        "e.g.: gmm-info 1.mdl\n";
     ParseOptions po(usage);
     po.Read(argc, argv);
     if (po.NumArgs() != 1) {

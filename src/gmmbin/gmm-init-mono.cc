@@ -20,8 +20,8 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: gmm-init-mono [options] <topology-in> <dim> <model-out> "
         "<tree-out>\n"
-        "e.g.: gmm-init-mono --train-feats=ark:$DATA/gmm/feats.ark "
-        "$DATA/gmm/lang/topo 13 $OUT/0.mdl $OUT/tree\n";
+        "e.g.: gmm-init-mono --train-feats=ark:feats.ark lang/topo 13 "
+        "/tmp/0.mdl /tmp/tree\n";
     ParseOptions po(usage);
     bool binary = true;
     std::string train_feats, shared_phones;

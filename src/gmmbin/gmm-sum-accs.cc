@@ -16,7 +16,7 @@ int main(int argc, char *argv[]) {
         "Sum statistics files of GMM training (from gmm-acc-stats-ali).\n"
         "\n"
         "Usage: gmm-sum-accs [options] <stats-out> <stats-in1> <stats-in2> ...\n"
-        "e.g.: gmm-sum-accs $OUT/sum.acc $DATA/gmm/0.1.acc $DATA/gmm/0.2.acc\n";
+        "e.g.: gmm-sum-accs /tmp/0.acc 0.1.acc 0.2.acc\n";
     ParseOptions po(usage);
     bool binary = true;
     po.Register("binary", &binary, "Write output in binary mode");

@@ -20,7 +20,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: ali-resample [options] <ali-rspecifier> <ali-wspecifier>\n"
         "e.g.: ali-resample --input-frame-rate=100 --output-frame-rate=60 "
-        "ark:$DATA/gmm/ali_equal.ark ark,t:-\n";
+        "ark:ali_1.ark ark,t:-\n";
     ParseOptions po(usage);
     double in_rate = 100.0, out_rate = 60.0;
     po.Register("input-frame-rate", &in_rate,

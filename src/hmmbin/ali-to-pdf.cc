@@ -17,7 +17,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: ali-to-pdf [options] <model> <alignments-rspecifier> "
         "<pdfs-wspecifier>\n"
-        "e.g.: ali-to-pdf $DATA/gmm/0.mdl ark:$DATA/gmm/ali_equal.ark ark,t:-\n";
+        "e.g.: ali-to-pdf 0.mdl ark:ali_equal.ark ark,t:-\n";
     ParseOptions po(usage);
     po.Read(argc, argv);
     if (po.NumArgs() != 3) {

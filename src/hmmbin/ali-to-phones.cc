@@ -18,8 +18,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: ali-to-phones [options] <model> <alignments-rspecifier> "
         "<phone-transcript-wspecifier|ctm-wxfilename>\n"
-        "e.g.: ali-to-phones --ctm-output $DATA/gmm/0.mdl "
-        "ark:$DATA/gmm/ali_equal.ark -\n";
+        "e.g.: ali-to-phones --ctm-output 1.mdl ark:ali_1.ark -\n";
     ParseOptions po(usage);
     bool per_frame = false, ctm_output = false;
     float frame_shift = 0.01f;

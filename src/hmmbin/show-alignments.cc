@@ -17,8 +17,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: show-alignments [options] <phone-syms> <model> "
         "<alignments-rspecifier>\n"
-        "e.g.: show-alignments $DATA/gmm/lang/phones.txt $DATA/gmm/0.mdl "
-        "ark:$DATA/gmm/ali_equal.ark\n";
+        "e.g.: show-alignments lang/phones.txt 1.mdl ark:ali_1.ark\n";
     ParseOptions po(usage);
     po.Read(argc, argv);
     if (po.NumArgs() != 3) {
