@@ -14,7 +14,9 @@ CXX ?= g++
 # -mno-avx512f: GCC 12 reports false -Wuninitialized warnings inside Eigen's
 # AVX-512 packet math (log/exp); AVX2 is kept, and OpenBLAS and FFTW choose
 # their own kernels at run time, so the large products still use AVX-512.
-OPT ?= -O2 -march=native -mno-avx512f
+# -ffp-contract=off: no fused multiply-add contraction, so arithmetic written
+# to follow Kaldi's rounds as Kaldi's does (Kaldi is built without FMA).
+OPT ?= -O2 -march=native -mno-avx512f -ffp-contract=off
 CXXFLAGS ?=
 CPPFLAGS += -Isrc -isystem /usr/include/eigen3 -DEIGEN_NO_DEBUG
 LIPKIT_CXXFLAGS := -std=c++17 $(OPT) -Wall -Wextra -MMD -MP -pthread $(CXXFLAGS)

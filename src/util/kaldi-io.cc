@@ -581,7 +581,18 @@ std::string ReadWholeFile(const std::string &rxfilename) {
 
 void WriteFileAtomic(const std::string &filename,
                      const std::string &contents) {
-  std::string tmp = filename + ".tmp." + std::to_string(::getpid());
+  struct stat st;
+  if (::stat(filename.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    // A device or a fifo (/dev/null, /dev/stdout): renaming over it would
+    // replace the device with a regular file, so write straight into it.
+    Output out(filename, false, false);
+    out.Stream().write(contents.data(), contents.size());
+    if (!out.Close()) LK_ERR << "Failed to write " << filename;
+    return;
+  }
+  // Keep a ".gz" suffix last so that the temporary file is compressed too.
+  std::string tmp = filename + ".tmp." + std::to_string(::getpid()) +
+                    (IsGzipName(filename) ? ".gz" : "");
   {
     Output out(tmp, false, false);
     out.Stream().write(contents.data(), contents.size());

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -133,6 +135,17 @@ TEST(Table, GzipFilesAreReadAndWrittenDirectly) {
     os << "a " << gz << ":2\n";
   }
   EXPECT_THROW(ReadAll("scp:" + Tmp("gzoffset.scp")), Error);
+}
+
+TEST(WriteFileAtomic, WritesThroughDevicesAndKeepsGzip) {
+  WriteFileAtomic("/dev/null", "discarded");
+  struct stat st;
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/null was replaced";
+  std::string gz = Tmp("atomic.txt.gz");
+  WriteFileAtomic(gz, "hello\n");
+  EXPECT_EQ(ReadWholeFile("gunzip -c " + gz + " |"), "hello\n");
+  EXPECT_EQ(ReadWholeFile(gz), "hello\n");
 }
 
 TEST(Table, FailingOutputPipeMakesCloseFail) {
