@@ -81,7 +81,7 @@ for t in 1 2; do
   for r in $(seq "$runs"); do
     "$bin/nnet-train-frame" --print-args=false --num-threads=$t --max-iters=1 \
       --minibatch-size=256 --learn-rate=1e-5 --momentum=0.9 \
-      am.nnet "ark:$feats" "ark:$ali" /dev/null 2> train.log
+      am.nnet "ark:$feats" "ark:$ali" trained.nnet 2> train.log
     tr+=("$(sed -n 's/.*Epoch 1: .* (\([0-9]*\) frames\/s).*/\1/p' train.log)")
     s=$(date +%s.%N)
     "$bin/nnet-forward" --print-args=false --num-threads=$t --num-components=15 \
