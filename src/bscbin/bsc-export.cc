@@ -86,7 +86,7 @@ int main(int argc, char *argv[]) {
         else
           WriteBscJson(key, bsc, names, frame_rate, os);
       } catch (const Error &e) {
-        LK_WARN << "Key '" << key << "': " << e.what();
+        LK_WARN << "Key '" << key << "': " << e.message();
         ++num_fail;
         continue;
       }

@@ -71,7 +71,7 @@ int main(int argc, char *argv[]) {
                    << take.times.back() - take.times.front() << " s, "
                    << bsc.rows() << " frames";
       } catch (const Error &e) {
-        LK_WARN << "Key '" << key << "': " << e.what();
+        LK_WARN << "Key '" << key << "': " << e.message();
         ++num_fail;
         continue;
       }

@@ -81,7 +81,7 @@ int main(int argc, char *argv[]) {
           PostprocessBsc(opts, scales, in, &out);
         }
       } catch (const Error &e) {
-        LK_WARN << "Key '" << key << "': " << e.what();
+        LK_WARN << "Key '" << key << "': " << e.message();
         ++num_fail;
         continue;
       }

@@ -88,7 +88,7 @@ int main(int argc, char *argv[]) {
         acc.Accumulate(ref_reader.Value(key), pred_reader.Value(),
                        length_tolerance, &utt_mae);
       } catch (const Error &e) {
-        LK_WARN << "Key '" << key << "': " << e.what();
+        LK_WARN << "Key '" << key << "': " << e.message();
         ++num_fail;
         continue;
       }
