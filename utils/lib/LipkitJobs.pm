@@ -75,7 +75,9 @@ sub log_name {
   my ($log, $var, $job) = @_;
   my $x = $log;
   $x =~ s/\Q$var\E/$job/g if defined $var;
-  make_path(dirname($x)) unless -d dirname($x);
+  if (!-d dirname($x)) {
+    eval { make_path(dirname($x)); 1 } or fail("cannot create the log directory " . dirname($x) . ": $@");
+  }
   return $x;
 }
 
