@@ -30,8 +30,16 @@ awk -v s="$spk" '$2 == s' "$plan/utts.txt" > "$tmp/utts"
 
 # The engines get lowercase text: in capitals they spell some words out.
 if [ "$engine" = espeak ]; then
-  awk '{ printf "%s %s %s", $1, $3, $4; for (i = 6; i <= NF; i++) printf " %s", tolower($i); print "" }' "$tmp/utts" |
-    espeak-synth --voice="$voice" - "$tmp" > "$tmp/events"
+  awk '{ printf "%s %s %s", $1, $3, $4; for (i = 6; i <= NF; i++) printf " %s", tolower($i); print "" }' \
+    "$tmp/utts" > "$tmp/lines"
+  # Dry speech is written at its final rates directly; noise and reverb work
+  # on the synthesizer's own 22050 Hz.
+  if "$noise" || "$reverb"; then
+    espeak-synth --voice="$voice" --sample-rate=22050 "$tmp/lines" "$tmp" > "$tmp/events"
+  else
+    espeak-synth --voice="$voice" --sample-rate=16000 "$tmp/lines" "$wavdir/16k" > "$tmp/events"
+    if "$audio_48k"; then espeak-synth --voice="$voice" --sample-rate=48000 "$tmp/lines" "$wavdir/48k" > /dev/null; fi
+  fi
   awk '{ printf "%s %.5f", $1, $2 / $3; for (i = 4; i < NF; i += 2) printf " %s %.5f", $i, $(i + 1) / $3; print "" }' \
     "$tmp/events" > "$tmp/timings"
 else
@@ -51,24 +59,22 @@ fi
 
 # Room and noise, then 16 kHz (and 48 kHz). sox -R makes the noise repeatable.
 while read -r utt _ _ _ snr _; do
-  if [ "$engine" = espeak ]; then src=(-t raw -r 22050 -e signed -b 16 -c 1 "$tmp/$utt.raw")
-  else src=("$tmp/$utt.wav"); fi
-  [ -f "${src[-1]}" ] || err "no audio was made for $utt"
-  if "$reverb" || "$noise"; then
-    in="$tmp/$utt.dry.wav"
+  if [ "$engine" = espeak ] && ! "$noise" && ! "$reverb"; then continue; fi
+  in="$tmp/$utt.wav"
+  [ -f "$in" ] || err "no audio was made for $utt"
+  if "$reverb"; then
     # sox's reverb keeps the input length (the tail past the end is cut).
-    if "$reverb"; then sox -R "${src[@]}" "$in" reverb 40 50 60; else sox "${src[@]}" "$in"; fi
-    if "$noise"; then
-      rms="$(sox "$in" -n stat 2>&1 | awk '/^RMS +amplitude/ { print $3 }')"
-      # uniform white noise of amplitude v has RMS v / sqrt(3)
-      vol="$(awk -v r="$rms" -v s="$snr" 'BEGIN { printf "%.6f", r * sqrt(3) / 10 ^ (s / 20) }')"
-      sox -R -n -r "$(soxi -r "$in")" -b 16 -c 1 "$tmp/n.wav" synth "$(soxi -s "$in")s" whitenoise vol "$vol"
-      sox -R -m -v 1 "$in" -v 1 "$tmp/n.wav" "$tmp/m.wav"; mv "$tmp/m.wav" "$in"
-    fi
-    src=("$in")
+    sox -R "$in" "$tmp/r.wav" reverb 40 50 60; mv "$tmp/r.wav" "$in"
   fi
-  sox -R "${src[@]}" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v
-  if "$audio_48k"; then sox -R "${src[@]}" -r 48000 -b 16 -c 1 "$wavdir/48k/$utt.wav" rate -v; fi
+  if "$noise"; then
+    rms="$(sox "$in" -n stat 2>&1 | awk '/^RMS +amplitude/ { print $3 }')"
+    # uniform white noise of amplitude v has RMS v / sqrt(3)
+    vol="$(awk -v r="$rms" -v s="$snr" 'BEGIN { printf "%.6f", r * sqrt(3) / 10 ^ (s / 20) }')"
+    sox -R -n -r "$(soxi -r "$in")" -b 16 -c 1 "$tmp/n.wav" synth "$(soxi -s "$in")s" whitenoise vol "$vol"
+    sox -R -m -v 1 "$in" -v 1 "$tmp/n.wav" "$tmp/m.wav"; mv "$tmp/m.wav" "$in"
+  fi
+  sox -R "$in" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v
+  if "$audio_48k"; then sox -R "$in" -r 48000 -b 16 -c 1 "$wavdir/48k/$utt.wav" rate -v; fi
 done < "$tmp/utts"
 cp "$tmp/timings" "$out"
 echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/utts") utterances" >&2
