@@ -87,16 +87,19 @@ sub job_script {
   my ($cmd, $log) = @_;
   my $qc = shell_quote($cmd);
   my $ql = shell_quote($log);
+  # Bash builtins for the clock and the host (EPOCHREALTIME is bash 5's; an
+  # older shell falls back to date), so that a short job costs few processes.
   return <<"END";
 set -o pipefail
 log=$ql
-{ printf '# %s\\n' $qc; echo "# Started at \$(date) on \$(hostname)"; } > "\$log" || exit 1
-start=\$(date +%s.%N)
+now() { printf '%(%a %b %e %H:%M:%S %Z %Y)T' -1; }
+usec() { local t="\${EPOCHREALTIME:-}"; if [ -n "\$t" ]; then echo "\${t/[.,]/}"; else echo \$((\$(date +%s%N) / 1000)); fi; }
+{ printf '# %s\\n' $qc; echo "# Started at \$(now) on \${HOSTNAME:-\$(hostname)}"; } > "\$log" || exit 1
+start=\$(usec)
 ( $cmd ) >> "\$log" 2>&1
 rc=\$?
-end=\$(date +%s.%N)
-awk -v rc="\$rc" -v d="\$(date)" -v s="\$start" -v e="\$end" \\
-  'BEGIN { printf "# Ended (code %d) at %s, elapsed time %.2f seconds\\n", rc, d, e - s }' >> "\$log"
+cs=\$(( (\$(usec) - start) / 10000 ))
+printf '# Ended (code %d) at %s, elapsed time %d.%02d seconds\\n' "\$rc" "\$(now)" \$((cs / 100)) \$((cs % 100)) >> "\$log"
 exit \$rc
 END
 }

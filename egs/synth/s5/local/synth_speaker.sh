@@ -73,8 +73,10 @@ while read -r utt _ _ _ snr _; do
     sox -R -n -r "$(soxi -r "$in")" -b 16 -c 1 "$tmp/n.wav" synth "$(soxi -s "$in")s" whitenoise vol "$vol"
     sox -R -m -v 1 "$in" -v 1 "$tmp/n.wav" "$tmp/m.wav"; mv "$tmp/m.wav" "$in"
   fi
-  sox -R "$in" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v
   if "$audio_48k"; then sox -R "$in" -r 48000 -b 16 -c 1 "$wavdir/48k/$utt.wav" rate -v; fi
+  # flite's voices speak at 16 kHz already.
+  if [ "$(soxi -r "$in")" = 16000 ]; then mv "$in" "$wavdir/16k/$utt.wav"
+  else sox -R "$in" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v; fi
 done < "$tmp/utts"
 cp "$tmp/timings" "$out"
 echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/utts") utterances" >&2
