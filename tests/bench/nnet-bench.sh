@@ -6,6 +6,10 @@
 # network in PyTorch (Debian's python3-torch) in the same run when it is
 # installed.  Prints frames/s (median of the runs), the ratios, and the
 # FLOP rate reached against the measured SGEMM peak.
+# OpenBLAS picks its kernels from OPENBLAS_CORETYPE; both programs use
+# OpenBLAS, so each kernel set in BENCH_BLAS_CORETYPES (default: the
+# environment's, and SkylakeX where the CPU has AVX-512) is measured for
+# both.  "env" means OPENBLAS_CORETYPE as the caller has it.
 #   tests/bench/nnet-bench.sh [senones] [frames] [runs]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -74,10 +78,20 @@ if $PY -c 'import torch' 2>/dev/null; then have_torch=true; fi
 echo "nnet-bench: $frames frames, $senones senones, minibatch 256, median of $runs runs"
 echo "  training: $((train_flops/1000)) kFLOP/frame; forward to the bottleneck: $((2*bn_macs/1000)) kFLOP/frame"
 cd "$work"
+default_cores="env"
+grep -q avx512bw /proc/cpuinfo && default_cores="env SkylakeX"
+env_core=${OPENBLAS_CORETYPE:-}
+for core in ${BENCH_BLAS_CORETYPES:-$default_cores}; do
+if [ "$core" = env ]; then
+  if [ -n "$env_core" ]; then export OPENBLAS_CORETYPE="$env_core"; else unset OPENBLAS_CORETYPE; fi
+else
+  export OPENBLAS_CORETYPE="$core"
+fi
+echo "OpenBLAS kernels: OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-(unset)}"
 for t in 1 2; do
   export OMP_NUM_THREADS=$t OPENBLAS_NUM_THREADS=$t MKL_NUM_THREADS=$t OMP_WAIT_POLICY=PASSIVE
   peak=$(for r in 1 2 3; do "$work/sgemm-peak" 1024 9 "$t"; done | median)
-  tr=() fw=() ptr=() pfw=()
+  tr=() fw=() fwp=() ptr=() pfw=()
   for r in $(seq "$runs"); do
     "$bin/nnet-train-frame" --print-args=false --num-threads=$t --max-iters=1 \
       --minibatch-size=256 --learn-rate=1e-5 --momentum=0.9 \
@@ -87,7 +101,8 @@ for t in 1 2; do
     "$bin/nnet-forward" --print-args=false --num-threads=$t --num-components=15 \
       am.nnet "ark:$feats" ark:/dev/null 2> forward.log
     e=$(date +%s.%N)
-    fw+=("$(awk -v s="$s" -v e="$e" -v n="$frames" 'BEGIN{printf "%.0f", n/(e-s)}')")
+    fwp+=("$(awk -v s="$s" -v e="$e" -v n="$frames" 'BEGIN{printf "%.0f", n/(e-s)}')")
+    fw+=("$(sed -n 's/.*frames, \([0-9]*\) frames\/s in the network.*/\1/p' forward.log)")
     if $have_torch; then
       out=$($PY "$here/nnet-peer.py" "$t" "$senones" $((frames / 256)))
       ptr+=("$(echo "$out" | awk '/^train/{print $2}')")
@@ -96,10 +111,11 @@ for t in 1 2; do
   done
   mtr=$(printf '%s\n' "${tr[@]}" | median)
   mfw=$(printf '%s\n' "${fw[@]}" | median)
+  mfwp=$(printf '%s\n' "${fwp[@]}" | median)
   gf=$(awk -v f="$mtr" -v fl="$train_flops" 'BEGIN{printf "%.1f", f*fl/1e9}')
   echo "threads $t: sgemm peak $peak GFLOP/s (1024^3)"
   echo "  lipkit  train   $mtr frames/s  ($gf GFLOP/s, $(awk -v a="$gf" -v b="$peak" 'BEGIN{printf "%.0f", 100*a/b}')% of sgemm peak)   runs: ${tr[*]}"
-  echo "  lipkit  forward $mfw frames/s to the bottleneck (whole process, incl. model load)   runs: ${fw[*]}"
+  echo "  lipkit  forward $mfw frames/s to the bottleneck (in the network; whole process incl. model load and I/O: $mfwp)   runs: ${fw[*]}"
   if $have_torch; then
     mptr=$(printf '%s\n' "${ptr[@]}" | median)
     mpfw=$(printf '%s\n' "${pfw[@]}" | median)
@@ -109,4 +125,5 @@ for t in 1 2; do
   else
     echo "  pytorch: python3-torch not installed; peer not run (DESIGN.md states ~850 frames/s on 1 thread, 1100-1400 on 2)"
   fi
+done
 done
