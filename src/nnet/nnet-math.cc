@@ -74,7 +74,9 @@ std::string DescribeBlas() {
 }
 
 void PreferFastBlasKernels(char **argv) {
-  if (std::getenv("OPENBLAS_CORETYPE") || std::getenv("LIPKIT_NO_BLAS_REEXEC"))
+  // Opt-in only: the machine's administrator may have pinned the kernels
+  // because others compute wrong results on this CPU.
+  if (!std::getenv("LIPKIT_FAST_BLAS") || std::getenv("OPENBLAS_CORETYPE"))
     return;
   __builtin_cpu_init();
   if (!(__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&

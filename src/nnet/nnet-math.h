@@ -46,9 +46,9 @@ std::string DescribeBlas();
 /// its AVX-512 ("SkylakeX") kernels on the same chip.  The kernel set is
 /// chosen when the library loads, from OPENBLAS_CORETYPE, so this function,
 /// called first thing in main(), re-executes the program with
-/// OPENBLAS_CORETYPE=SkylakeX when the CPU has AVX-512 (F, BW, DQ, VL, CD),
-/// OpenBLAS picked an AVX2 core and neither OPENBLAS_CORETYPE nor
-/// LIPKIT_NO_BLAS_REEXEC is set.  Otherwise (or if exec fails) it returns.
+/// OPENBLAS_CORETYPE=SkylakeX when LIPKIT_FAST_BLAS=1 is set (opt-in), the
+/// CPU has AVX-512 (F, BW, DQ, VL, CD), OpenBLAS picked an AVX2 core and
+/// OPENBLAS_CORETYPE is not set.  Otherwise (or if exec fails) it returns.
 void PreferFastBlasKernels(char **argv);
 
 /// Standard-normal numbers from a seeded mt19937 by the Box-Muller
