@@ -40,7 +40,13 @@ ALL_LIBS :=
 ALL_TESTS :=
 ALL_BINS :=
 
-build/obj/%.o: src/%.cc
+# Objects depend on the compiler flags: a change of OPT or CXXFLAGS rebuilds
+# everything instead of linking objects compiled two ways.
+FLAGS_STAMP := build/.flags
+FLAGS_NOW := $(CXX) $(CPPFLAGS) $(LIPKIT_CXXFLAGS)
+$(shell mkdir -p build; [ "$$(cat $(FLAGS_STAMP) 2>/dev/null)" = '$(FLAGS_NOW)' ] || echo '$(FLAGS_NOW)' > $(FLAGS_STAMP))
+
+build/obj/%.o: src/%.cc $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CXX) $(CPPFLAGS) $(LIPKIT_CXXFLAGS) -c $< -o $@
 
