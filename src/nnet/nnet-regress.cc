@@ -1,0 +1,790 @@
+// nnet/nnet-regress.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 false positive inside its AVX-512 intrinsics (see nnet-component.cc).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "nnet/nnet-regress.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "base/log.h"
+#include "base/timer.h"
+#include "matrix/table-types.h"
+#include "util/kaldi-io.h"
+#include "util/text-utils.h"
+
+namespace lipkit {
+
+namespace {
+
+bool IsAffineOrLinear(const Component<BaseFloat> &c) {
+  const std::string t = c.Type();
+  return t == "<AffineTransform>" || t == "<LinearTransform>";
+}
+
+UpdatableComponent<BaseFloat> *AsUpdatable(Component<BaseFloat> *c) {
+  return c->IsUpdatable() ? static_cast<UpdatableComponent<BaseFloat> *>(c)
+                          : nullptr;
+}
+
+bool IsTrainable(const Component<BaseFloat> &c) {
+  return c.IsUpdatable() &&
+         !static_cast<const UpdatableComponent<BaseFloat> &>(c).IsFrozen();
+}
+
+bool FileExists(const std::string &path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+}  // namespace
+
+// -------------------------------------------------------- RegressorOptions
+
+void RegressorOptions::Register(OptionsItf *opts) {
+  opts->Register("cut-at", &cut_at,
+                 "Index (0-based) of the last acoustic-model component kept, "
+                 "the bottleneck; -1: the last <AffineTransform>/"
+                 "<LinearTransform> of the smallest output dim before the "
+                 "classification layer");
+  opts->Register("unfreeze-top", &unfreeze_top,
+                 "Also train this many components with parameters directly "
+                 "below the head");
+  opts->Register("random-init", &random_init,
+                 "Re-initialise every layer and train them all (the "
+                 "random-initialisation baseline)");
+  opts->Register("seed", &seed, "Seed of --random-init and of a random head");
+  opts->Register("head-param-stddev", &head_param_stddev,
+                 "Standard deviation of the head's initial weights (0: zero "
+                 "weights, bias = median of the training targets)");
+}
+
+void RegressorOptions::Validate() const {
+  if (cut_at < -1) LK_ERR << "--cut-at must be >= 0 or -1, got " << cut_at;
+  if (unfreeze_top < 0)
+    LK_ERR << "--unfreeze-top must be >= 0, got " << unfreeze_top;
+  if (random_init && unfreeze_top > 0)
+    LK_ERR << "--random-init trains every layer; --unfreeze-top does not "
+           << "apply";
+  if (!(head_param_stddev >= 0))
+    LK_ERR << "--head-param-stddev must be >= 0";
+}
+
+std::string RegressorOptions::ToString() const {
+  std::ostringstream os;
+  os << "--cut-at=" << cut_at << " --unfreeze-top=" << unfreeze_top
+     << " --random-init=" << (random_init ? "true" : "false")
+     << " --seed=" << seed << " --head-param-stddev=" << head_param_stddev;
+  return os.str();
+}
+
+// -------------------------------------------------------- the regressor
+
+int32 FindBottleneck(const Nnet<BaseFloat> &am) {
+  const int32 n = am.NumComponents();
+  if (n == 0) LK_ERR << "The model is empty: no bottleneck";
+  const std::string last = am.GetComponent(n - 1).Type();
+  if (last != "<Softmax>" && last != "<LogSoftmax>")
+    LK_ERR << "No bottleneck found automatically: the model ends in " << last
+           << ", not in <Softmax> or <LogSoftmax> (is it an acoustic "
+           << "model?); give --cut-at";
+  int32 c = n - 1;
+  while (c >= 0 && !am.GetComponent(c).IsUpdatable()) c--;
+  if (c < 0 || !IsAffineOrLinear(am.GetComponent(c)))
+    LK_ERR << "No bottleneck found: the model has no <AffineTransform> or "
+           << "<LinearTransform> classification layer before its " << last;
+  const int32 classifier = c;
+  int32 best = -1;
+  for (int32 i = 0; i < classifier; i++) {
+    const Component<BaseFloat> &comp = am.GetComponent(i);
+    if (!IsAffineOrLinear(comp)) continue;
+    if (best < 0 || comp.OutputDim() <= am.GetComponent(best).OutputDim())
+      best = i;
+  }
+  if (best < 0)
+    LK_ERR << "No bottleneck found: no <AffineTransform> or <LinearTransform> "
+           << "lies below the classification layer (component " << classifier
+           << "); give --cut-at";
+  return best;
+}
+
+void RandomizeParams(uint32 seed, Nnet<BaseFloat> *nnet) {
+  GaussRandom rng(seed);
+  for (int32 c = 0; c < nnet->NumComponents(); c++) {
+    UpdatableComponent<BaseFloat> *u = AsUpdatable(&nnet->GetComponent(c));
+    if (!u) continue;
+    MatrixF *w = u->mutable_weights();
+    // The weights are out x fan-in for every updatable type (the
+    // convolution's rows are filters over one patch).
+    const double stddev = 1.0 / std::sqrt(static_cast<double>(w->cols()));
+    for (Eigen::Index i = 0; i < w->rows(); i++)
+      for (Eigen::Index j = 0; j < w->cols(); j++)
+        (*w)(i, j) = static_cast<BaseFloat>(stddev * rng.Next());
+    if (u->HasBias()) u->mutable_bias()->setZero();
+  }
+}
+
+void MakeRegressorBody(const Nnet<BaseFloat> &am, const RegressorOptions &opts,
+                       Nnet<BaseFloat> *body) {
+  opts.Validate();
+  const int32 n = am.NumComponents();
+  int32 cut = opts.cut_at;
+  if (cut < 0) {
+    cut = FindBottleneck(am);
+    LK_LOG << "Bottleneck: component " << cut << " ("
+           << am.GetComponent(cut).Type() << ", output dim "
+           << am.GetComponent(cut).OutputDim() << ")";
+  } else if (cut >= n) {
+    LK_ERR << "--cut-at=" << cut << " but the model has " << n
+           << " components (0.." << n - 1 << ")";
+  }
+  *body = am;
+  while (body->NumComponents() > cut + 1)
+    body->RemoveComponent(body->NumComponents() - 1);
+  LK_LOG << "Kept components 0.." << cut << " of " << n << " (removed "
+         << n - cut - 1 << "); the features go in at dim " << body->InputDim()
+         << ", the head gets dim " << body->OutputDim();
+  const int32 begin = body->FrameLocalBegin();
+  int32 num_updatable = 0;
+  for (int32 c = 0; c < body->NumComponents(); c++)
+    if (body->GetComponent(c).IsUpdatable()) {
+      if (c >= begin) num_updatable++;
+      body->SetFrozen(c, true);
+    }
+  if (opts.random_init) {
+    RandomizeParams(opts.seed, body);
+    for (int32 c = begin; c < body->NumComponents(); c++)
+      if (body->GetComponent(c).IsUpdatable()) body->SetFrozen(c, false);
+    LK_LOG << "Random initialisation (seed " << opts.seed << "): all "
+           << num_updatable << " layers with parameters are trained";
+    return;
+  }
+  if (opts.unfreeze_top > num_updatable)
+    LK_ERR << "--unfreeze-top=" << opts.unfreeze_top << " but only "
+           << num_updatable << " components below the head have trainable "
+           << "parameters";
+  int32 left = opts.unfreeze_top;
+  for (int32 c = body->NumComponents() - 1; c >= begin && left > 0; c--)
+    if (body->GetComponent(c).IsUpdatable()) {
+      body->SetFrozen(c, false);
+      LK_LOG << "Unfrozen: component " << c << " ("
+             << body->GetComponent(c).Type() << ")";
+      left--;
+    }
+}
+
+void AppendRegressionHead(const VectorF &bias, double stddev, uint32 seed,
+                          Nnet<BaseFloat> *nnet) {
+  if (bias.size() == 0) LK_ERR << "The regression head needs >= 1 output";
+  std::unique_ptr<AffineComponent<BaseFloat>> head(
+      new AffineComponent<BaseFloat>(nnet->OutputDim(), bias.size(), true));
+  MatrixF *w = head->mutable_weights();
+  w->setZero(bias.size(), nnet->OutputDim());
+  if (stddev > 0) {
+    GaussRandom rng(seed);
+    for (Eigen::Index i = 0; i < w->rows(); i++)
+      for (Eigen::Index j = 0; j < w->cols(); j++)
+        (*w)(i, j) = static_cast<BaseFloat>(stddev * rng.Next());
+  }
+  *head->mutable_bias() = bias;
+  head->SetFrozen(false);
+  nnet->AppendComponent(std::move(head));
+}
+
+int32 FirstTrainable(const Nnet<BaseFloat> &nnet) {
+  for (int32 c = 0; c < nnet.NumComponents(); c++)
+    if (IsTrainable(nnet.GetComponent(c))) return c;
+  return nnet.NumComponents();
+}
+
+// ----------------------------------------------------------- target data
+
+void ResolveTargetColumns(const std::string &spec, const std::string &names_file,
+                          std::vector<int32> *columns,
+                          std::vector<std::string> *names) {
+  columns->clear();
+  names->clear();
+  auto read_names = [](const std::string &file) {
+    std::vector<std::string> out;
+    std::istringstream is(ReadWholeFile(file));
+    std::string line;
+    while (std::getline(is, line)) {
+      line = line.substr(0, line.find('#'));
+      Trim(&line);
+      if (!line.empty()) out.push_back(line);
+    }
+    if (out.empty()) LK_ERR << "Names file " << file << " names no columns";
+    return out;
+  };
+  std::vector<std::string> all;
+  if (!names_file.empty()) all = read_names(names_file);
+  if (spec.empty()) {
+    *names = all;
+    return;
+  }
+  std::vector<std::string> tokens;
+  const bool is_file = spec.find(',') == std::string::npos &&
+                       FileExists(spec);
+  if (is_file) tokens = read_names(spec);
+  else SplitStringToVector(spec, ",", true, &tokens);
+  if (tokens.empty()) LK_ERR << "--target-columns='" << spec << "' is empty";
+  std::map<std::string, int32> index;
+  for (size_t i = 0; i < all.size(); i++) {
+    if (index.count(all[i]))
+      LK_ERR << "Names file " << names_file << " names " << all[i] << " twice";
+    index[all[i]] = i;
+  }
+  for (const std::string &tok : tokens) {
+    int32 a, b;
+    const size_t colon = tok.find(':');
+    if (!is_file && ConvertStringToInteger(tok, &a)) {
+      b = a;
+    } else if (!is_file && colon != std::string::npos &&
+               ConvertStringToInteger(tok.substr(0, colon), &a) &&
+               ConvertStringToInteger(tok.substr(colon + 1), &b)) {
+      if (b < a) LK_ERR << "--target-columns: bad range " << tok;
+    } else {
+      if (all.empty())
+        LK_ERR << "--target-columns names column '" << tok
+               << "' but no --target-names file gives the target columns' "
+               << "names";
+      auto it = index.find(tok);
+      if (it == index.end())
+        LK_ERR << "--target-columns: '" << tok << "' is not in "
+               << names_file;
+      a = b = it->second;
+    }
+    for (int32 c = a; c <= b; c++) {
+      if (c < 0 || (!all.empty() && c >= static_cast<int32>(all.size())))
+        LK_ERR << "--target-columns: column " << c << " is out of range"
+               << (all.empty() ? std::string()
+                               : " (" + names_file + " names " +
+                                     std::to_string(all.size()) + ")");
+      columns->push_back(c);
+      if (!all.empty()) names->push_back(all[c]);
+    }
+  }
+  std::vector<int32> sorted(*columns);
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+    LK_ERR << "--target-columns selects a column twice";
+}
+
+std::string PrepareRegressUtterance(const std::string &key, int32 input_dim,
+                                    const std::vector<int32> &columns,
+                                    int32 num_target_cols,
+                                    int32 length_tolerance, MatrixF *feats,
+                                    MatrixF *targets) {
+  std::ostringstream why;
+  why << "Utterance " << key << ": ";
+  if (feats->cols() != input_dim) {
+    why << "features have dim " << feats->cols() << ", the model expects "
+        << input_dim;
+    return why.str();
+  }
+  if (!feats->allFinite()) {
+    why << "features contain NaN or infinity";
+    return why.str();
+  }
+  if (!columns.empty()) {
+    const int32 max_col = *std::max_element(columns.begin(), columns.end());
+    if (targets->cols() <= max_col) {
+      why << "targets have " << targets->cols() << " columns, --target-columns "
+          << "needs column " << max_col;
+      return why.str();
+    }
+    MatrixF sel(targets->rows(), columns.size());
+    for (size_t j = 0; j < columns.size(); j++)
+      sel.col(j) = targets->col(columns[j]);
+    targets->swap(sel);
+  } else if (num_target_cols > 0 && targets->cols() != num_target_cols) {
+    why << "targets have " << targets->cols() << " columns, the others have "
+        << num_target_cols;
+    return why.str();
+  }
+  if (targets->cols() == 0) {
+    why << "targets have no columns";
+    return why.str();
+  }
+  if (!targets->allFinite()) {
+    for (Eigen::Index r = 0; r < targets->rows(); r++)
+      if (!targets->row(r).allFinite()) {
+        why << "targets contain NaN or infinity (frame " << r << ")";
+        break;
+      }
+    return why.str();
+  }
+  const int32 nf = feats->rows(), nt = targets->rows();
+  if (std::abs(nf - nt) > length_tolerance) {
+    why << nf << " feature frames but " << nt << " target frames "
+        << "(--length-tolerance=" << length_tolerance << ")";
+    return why.str();
+  }
+  const int32 frames = std::min(nf, nt);
+  if (frames == 0) {
+    why << "no frames";
+    return why.str();
+  }
+  if (nf > frames) feats->conservativeResize(frames, Eigen::NoChange);
+  if (nt > frames) targets->conservativeResize(frames, Eigen::NoChange);
+  return "";
+}
+
+RegressPassCounts ForEachRegressUtterance(
+    const std::string &feats_rspecifier, const std::string &targets_rspecifier,
+    const std::vector<int32> &columns, int32 input_dim, int32 length_tolerance,
+    int32 skip, int32 count,
+    const std::function<void(const std::string &, const MatrixF &,
+                             const MatrixF &)> &fn) {
+  SequentialBaseFloatMatrixReader feats_reader(feats_rspecifier);
+  RandomAccessBaseFloatMatrixReader target_reader(targets_rspecifier);
+  RegressPassCounts counts;
+  int32 index = 0, num_cols = -1;
+  MatrixF feats, targets;
+  for (; !feats_reader.Done(); feats_reader.Next(), index++) {
+    if (index < skip) continue;
+    if (count >= 0 && index >= skip + count) break;
+    const std::string key = feats_reader.Key();
+    if (!target_reader.HasKey(key)) {
+      LK_WARN << "Utterance " << key << ": no targets in "
+              << targets_rspecifier;
+      counts.num_failed++;
+      continue;
+    }
+    feats = feats_reader.Value();
+    targets = target_reader.Value(key);
+    const std::string why =
+        PrepareRegressUtterance(key, input_dim, columns, num_cols,
+                                length_tolerance, &feats, &targets);
+    if (!why.empty()) {
+      LK_WARN << why;
+      counts.num_failed++;
+      continue;
+    }
+    if (feats_reader.Value().rows() != targets.rows() ||
+        target_reader.Value(key).rows() != targets.rows()) {
+      LK_VLOG(1) << "Utterance " << key << ": trimmed to " << targets.rows()
+                 << " frames";
+    }
+    if (num_cols < 0) num_cols = targets.cols();
+    fn(key, feats, targets);
+    counts.num_done++;
+    counts.num_frames += targets.rows();
+  }
+  // Stopping early (count) leaves the archive unread: only a reader that
+  // reached the end can report a truncated table.
+  if (feats_reader.Done() && !feats_reader.Close())
+    LK_ERR << "Error reading features " << feats_rspecifier;
+  return counts;
+}
+
+void TargetMedian::Add(const MatrixF &targets) {
+  for (Eigen::Index r = 0; r < targets.rows(); r++, seen_++) {
+    if (seen_ % stride_ != 0) continue;
+    rows_.push_back(targets.row(r).transpose());
+    if (static_cast<int32>(rows_.size()) >= max_rows_) {
+      // Keep every other sampled row: the sample stays an even subsample.
+      size_t k = 0;
+      for (size_t i = 0; i < rows_.size(); i += 2) rows_[k++].swap(rows_[i]);
+      rows_.resize(k);
+      stride_ *= 2;
+    }
+  }
+}
+
+void TargetMedian::Get(VectorF *median) const {
+  if (rows_.empty()) LK_ERR << "No target frames to take the median of";
+  const int32 dim = rows_[0].size();
+  median->resize(dim);
+  std::vector<float> col(rows_.size());
+  for (int32 d = 0; d < dim; d++) {
+    for (size_t i = 0; i < rows_.size(); i++) col[i] = rows_[i](d);
+    const size_t mid = (col.size() - 1) / 2;
+    std::nth_element(col.begin(), col.begin() + mid, col.end());
+    (*median)(d) = col[mid];
+  }
+}
+
+// ------------------------------------------------------------ RegressCache
+
+struct RegressCache::Spill {
+  explicit Spill(const std::string &path) : writer("ark:" + path) {}
+  BaseFloatMatrixWriter writer;
+};
+
+RegressCache::RegressCache(size_t max_bytes, const std::string &spill_path)
+    : max_bytes_(max_bytes), spill_path_(spill_path) {}
+
+RegressCache::~RegressCache() {
+  // The spill archive is scratch: it lives as long as the cache.
+  if (spill_) {
+    spill_->writer.Close();
+    std::remove(spill_path_.c_str());
+  }
+}
+
+void RegressCache::Add(const std::string &key, const MatrixF &inputs,
+                       const MatrixF &targets) {
+  LK_ASSERT(inputs.rows() == targets.rows());
+  if (input_dim_ < 0) input_dim_ = inputs.cols();
+  LK_ASSERT(inputs.cols() == input_dim_);
+  const size_t bytes = sizeof(BaseFloat) * inputs.rows() *
+                       (inputs.cols() + targets.cols());
+  num_utts_++;
+  num_frames_ += inputs.rows();
+  if (num_spilled_ == 0 && mem_bytes_ + bytes <= max_bytes_) {
+    mem_.push_back(Utt{inputs, targets});
+    mem_bytes_ += bytes;
+    return;
+  }
+  if (spill_path_.empty())
+    LK_ERR << "The cache of frozen-network outputs exceeds --cache-mb="
+           << max_bytes_ / (1 << 20) << " after " << num_utts_ - 1
+           << " utterances; raise --cache-mb, give --cache-dir (or "
+           << "--checkpoint-dir) for the rest, or --cache-mb=0 to recompute "
+           << "the frozen part every epoch";
+  if (!spill_) {
+    spill_.reset(new Spill(spill_path_));
+    LK_LOG << "Cache beyond " << max_bytes_ / (1 << 20) << " MB goes to "
+           << spill_path_;
+  }
+  MatrixF both(inputs.rows(), inputs.cols() + targets.cols());
+  both << inputs, targets;
+  spill_->writer.Write(key, both);
+  num_spilled_++;
+}
+
+void RegressCache::Finish() {
+  if (spill_ && !spill_->writer.Close())
+    LK_ERR << "Error writing the cache " << spill_path_;
+}
+
+void RegressCache::ForEach(
+    uint32 seed,
+    const std::function<void(const MatrixF &, const MatrixF &)> &fn) const {
+  std::vector<size_t> order(mem_.size());
+  for (size_t i = 0; i < order.size(); i++) order[i] = i;
+  if (seed != 0) {
+    std::mt19937 rng(seed);
+    for (size_t i = order.size(); i > 1; i--)
+      std::swap(order[i - 1], order[rng() % i]);
+  }
+  for (size_t i : order) fn(mem_[i].inputs, mem_[i].targets);
+  if (num_spilled_ == 0) return;
+  SequentialBaseFloatMatrixReader reader("ark:" + spill_path_);
+  MatrixF in, tgt;
+  int32 n = 0;
+  for (; !reader.Done(); reader.Next(), n++) {
+    const MatrixF &both = reader.Value();
+    in = both.leftCols(input_dim_);
+    tgt = both.rightCols(both.cols() - input_dim_);
+    fn(in, tgt);
+  }
+  if (!reader.Close() || n != num_spilled_)
+    LK_ERR << "The cache " << spill_path_ << " was read back with " << n
+           << " of " << num_spilled_ << " utterances";
+}
+
+// --------------------------------------------------------- MaeTrainOptions
+
+void MaeTrainOptions::Register(OptionsItf *opts) {
+  opts->Register("minibatch-size", &minibatch_size,
+                 "Frames per minibatch (one SGD step)");
+  opts->Register("randomizer-size", &randomizer_size,
+                 "Frames held in the shuffle buffer");
+  opts->Register("randomizer-seed", &randomizer_seed,
+                 "Seed of the shuffle (epoch N uses seed + N)");
+  opts->Register("learn-rate", &learn_rate,
+                 "Learning rate (of the minibatch's mean MAE gradient)");
+  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
+  opts->Register("length-tolerance", &length_tolerance,
+                 "Allowed difference in frames between features and targets "
+                 "(the longer is trimmed)");
+  opts->Register("max-fail-frac", &max_fail_frac,
+                 "Fraction of utterances allowed to fail");
+}
+
+void MaeTrainOptions::Validate() const {
+  if (minibatch_size <= 0)
+    LK_ERR << "--minibatch-size must be > 0, got " << minibatch_size;
+  if (randomizer_size < minibatch_size)
+    LK_ERR << "--randomizer-size (" << randomizer_size
+           << ") must be >= --minibatch-size (" << minibatch_size << ")";
+  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
+  if (!(momentum >= 0 && momentum < 1))
+    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
+  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
+  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
+    LK_ERR << "--max-fail-frac must be in [0, 1]";
+}
+
+std::string MaeTrainOptions::ToString() const {
+  std::ostringstream os;
+  os << "--minibatch-size=" << minibatch_size << " --randomizer-size="
+     << randomizer_size << " --randomizer-seed=" << randomizer_seed
+     << " --learn-rate=" << learn_rate << " --momentum=" << momentum
+     << " --length-tolerance=" << length_tolerance
+     << " --max-fail-frac=" << max_fail_frac;
+  return os.str();
+}
+
+// ---------------------------------------------------- RegressShuffleBuffer
+
+RegressShuffleBuffer::RegressShuffleBuffer(int32 capacity, int32 input_dim,
+                                           int32 target_dim, uint32 seed)
+    : capacity_(capacity), input_dim_(input_dim), target_dim_(target_dim),
+      rng_(seed) {}
+
+void RegressShuffleBuffer::Add(const MatrixF &inputs, const MatrixF &targets) {
+  LK_ASSERT(inputs.cols() == input_dim_ && targets.cols() == target_dim_ &&
+            inputs.rows() == targets.rows());
+  const int32 n = NumFrames(), add = inputs.rows(),
+              width = input_dim_ + target_dim_;
+  if (begin_ > 0) {
+    // The frames not yet taken move to the front (rows are contiguous).
+    std::memmove(rows_.data(),
+                 rows_.data() + static_cast<size_t>(begin_) * width,
+                 sizeof(BaseFloat) * static_cast<size_t>(n) * width);
+    begin_ = 0;
+    end_ = n;
+  }
+  if (end_ + add > rows_.rows())
+    rows_.conservativeResize(std::max<Eigen::Index>(end_ + add, 2 * rows_.rows()),
+                             width);
+  rows_.block(end_, 0, add, input_dim_) = inputs;
+  rows_.block(end_, input_dim_, add, target_dim_) = targets;
+  end_ += add;
+}
+
+void RegressShuffleBuffer::Shuffle() {
+  // mt19937's output is fully specified (the <random> distributions are
+  // not), so a seed gives the same model with any standard library.
+  for (int32 i = NumFrames() - 1; i > 0; i--) {
+    const int32 j = static_cast<int32>(rng_() % static_cast<uint32>(i + 1));
+    if (i != j) rows_.row(begin_ + i).swap(rows_.row(begin_ + j));
+  }
+}
+
+void RegressShuffleBuffer::Take(int32 n, MatrixF *inputs, MatrixF *targets) {
+  n = std::min(n, NumFrames());
+  *inputs = rows_.block(begin_, 0, n, input_dim_);
+  *targets = rows_.block(begin_, input_dim_, n, target_dim_);
+  begin_ += n;
+  if (begin_ == end_) begin_ = end_ = 0;
+}
+
+// ------------------------------------------------------------- training
+
+void MakeDirectory(const std::string &dir) {
+  if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)
+    LK_ERR << "Cannot create directory " << dir << ": " << std::strerror(errno);
+}
+
+MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
+                           const MaeTrainOptions &opts, double learn_rate,
+                           uint32 seed, int64 expected_frames, int32 begin,
+                           Nnet<BaseFloat> *nnet) {
+  Timer timer;
+  const int32 n = nnet->NumComponents(), mb = opts.minibatch_size;
+  LK_ASSERT(begin >= nnet->FrameLocalBegin() && begin < n);
+  SgdOptions sgd;
+  sgd.learn_rate = learn_rate;
+  sgd.momentum = opts.momentum;
+  if (train) nnet->ResetMomentum();
+  std::unique_ptr<RegressShuffleBuffer> buffer;
+  ProgressLogger progress(train ? "training frames" : "held-out frames",
+                          expected_frames);
+  MaeEpochResult res;
+  MatrixF x, t, out, diff;
+  auto run_batch = [&](int32 count) {
+    buffer->Take(count, &x, &t);
+    if (train) {
+      const MatrixF &y = nnet->Propagate(x, begin);
+      ComputeMae(y, t, &res.stats, &diff);
+      nnet->Backprop(diff, n, sgd);
+    } else {
+      nnet->Feedforward(x, &out, begin);
+      ComputeMae(out, t, &res.stats, static_cast<MatrixF *>(nullptr));
+    }
+    progress.Update(res.stats.num_frames);
+  };
+  pass(train ? seed : 0, [&](const MatrixF &inputs, const MatrixF &targets) {
+    if (inputs.cols() != nnet->DimAt(begin))
+      LK_ERR << "Training inputs have dim " << inputs.cols()
+             << ", component " << begin << " expects " << nnet->DimAt(begin);
+    if (targets.cols() != nnet->OutputDim())
+      LK_ERR << "Targets have " << targets.cols() << " columns, the network "
+             << "outputs " << nnet->OutputDim();
+    if (!buffer)
+      buffer.reset(new RegressShuffleBuffer(train ? opts.randomizer_size : mb,
+                                            inputs.cols(), targets.cols(),
+                                            seed));
+    buffer->Add(inputs, targets);
+    if (!train || buffer->Full()) {
+      if (train) buffer->Shuffle();
+      while (buffer->NumFrames() >= mb) run_batch(mb);
+    }
+  });
+  if (!buffer) LK_ERR << "No frames in the pass";
+  if (train) buffer->Shuffle();
+  while (buffer->NumFrames() > 0) run_batch(mb);
+  res.seconds = timer.Elapsed();
+  return res;
+}
+
+namespace {
+
+void AppendLine(const std::string &path, const std::string &line) {
+  std::ofstream os(path, std::ios::app);
+  os << line << '\n';
+  if (!os) LK_ERR << "Cannot append to " << path;
+}
+
+std::string MaeCurveLine(int32 iter, double lr, const MaeEpochResult *tr,
+                         const MaeEpochResult *cv, const char *status) {
+  std::ostringstream os;
+  os.precision(6);
+  os << iter << '\t' << lr << '\t';
+  if (tr) os << tr->stats.Mae();
+  else os << '-';
+  os << '\t';
+  if (cv) os << cv->stats.Mae();
+  else os << '-';
+  os << '\t' << status << '\t';
+  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
+  else os << '-';
+  return os.str();
+}
+
+}  // namespace
+
+void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
+                    const MaeTrainOptions &opts, const NewbobOptions &newbob,
+                    const std::string &dir, int32 begin,
+                    Nnet<BaseFloat> *nnet) {
+  opts.Validate();
+  newbob.Validate();
+  const bool have_cv = static_cast<bool>(heldout);
+  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
+  NewbobState st;
+  bool resumed = false;
+  if (!dir.empty()) {
+    MakeDirectory(dir);
+    if (FileExists(state_file)) {
+      st.Read(state_file);
+      Nnet<BaseFloat> saved;
+      saved.Read(dir + "/" + st.best_model);
+      if (saved.NumComponents() != nnet->NumComponents() ||
+          saved.InputDim() != nnet->InputDim() ||
+          saved.OutputDim() != nnet->OutputDim() ||
+          FirstTrainable(saved) != FirstTrainable(*nnet))
+        LK_ERR << "Cannot resume from " << dir << ": its model "
+               << st.best_model << " (" << saved.NumComponents()
+               << " components, " << saved.InputDim() << " -> "
+               << saved.OutputDim() << ") is not the one this run builds ("
+               << nnet->NumComponents() << " components, "
+               << nnet->InputDim() << " -> " << nnet->OutputDim()
+               << "); use a new --checkpoint-dir";
+      *nnet = saved;
+      resumed = true;
+      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
+             << st.best_model << ", learning rate " << st.learn_rate;
+    }
+  }
+  if (!resumed) {
+    st.learn_rate = opts.learn_rate;
+    MaeEpochResult cv0;
+    if (have_cv) {
+      cv0 = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, nnet);
+      st.loss = cv0.stats.Mae();
+      LK_LOG << "Epoch 0 (initial model): held-out MAE " << st.loss
+             << " over " << cv0.stats.num_frames << " frames";
+    }
+    if (!dir.empty()) {
+      st.best_model = "nnet.init";
+      nnet->Write(dir + "/" + st.best_model, true);
+      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-mae\theldout-mae\t"
+                              "status\tframes/s\n";
+      AppendLine(curve, MaeCurveLine(0, st.learn_rate, nullptr,
+                                     have_cv ? &cv0 : nullptr, "initial"));
+      st.Write(state_file);
+    }
+  }
+  if (!have_cv && !st.done)
+    LK_LOG << "No held-out set: training " << newbob.max_iters
+           << " epochs at a constant learning rate";
+  while (!st.done && st.iter < newbob.max_iters) {
+    const int32 iter = st.iter + 1;
+    Nnet<BaseFloat> trained(*nnet);
+    MaeEpochResult tr =
+        RunMaeEpoch(train, true, opts, st.learn_rate,
+                    opts.randomizer_seed + iter, st.train_frames, begin,
+                    &trained);
+    st.train_frames = tr.stats.num_frames;
+    LK_LOG << "Epoch " << iter << ": training MAE " << tr.stats.Mae() << ", "
+           << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
+           << static_cast<int64>(tr.FramesPerSecond())
+           << " frames/s), learning rate " << st.learn_rate;
+    const char *status = "trained";
+    MaeEpochResult cv;
+    const double lr_used = st.learn_rate;
+    if (!have_cv) {
+      *nnet = trained;
+      st.iter = iter;
+      st.best_model = "nnet.iter" + std::to_string(iter);
+    } else {
+      cv = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, &trained);
+      const double loss_new = cv.stats.Mae(), loss_prev = st.loss;
+      const bool accept = loss_new < st.loss ||
+                          iter <= newbob.keep_lr_iters ||
+                          iter <= newbob.min_iters;
+      LK_LOG << "Epoch " << iter << ": held-out MAE " << loss_new << ", "
+             << (accept ? "accepted" : "rejected") << " (previous "
+             << loss_prev << ")";
+      status = accept ? "accepted" : "rejected";
+      if (accept) {
+        *nnet = trained;
+        st.loss = loss_new;
+        st.best_model = "nnet.iter" + std::to_string(iter);
+      }
+      st.iter = iter;
+      if (iter > newbob.keep_lr_iters) {
+        const double rel_impr =
+            loss_prev > 0 ? (loss_prev - st.loss) / loss_prev : 0.0;
+        if (st.halving && rel_impr < newbob.end_halving_impr) {
+          if (iter > newbob.min_iters) {
+            st.done = true;
+            LK_LOG << "Relative improvement " << rel_impr << " < "
+                   << newbob.end_halving_impr << " while halving: finished";
+          }
+        } else {
+          if (rel_impr < newbob.start_halving_impr) st.halving = true;
+          if (st.halving) st.learn_rate *= newbob.halving_factor;
+        }
+      }
+    }
+    if (!dir.empty()) {
+      if (std::string(status) != "rejected")
+        nnet->Write(dir + "/" + st.best_model, true);
+      AppendLine(curve, MaeCurveLine(iter, lr_used, &tr,
+                                     have_cv ? &cv : nullptr, status));
+      st.Write(state_file);
+    }
+  }
+  if (have_cv)
+    LK_LOG << "Training finished after " << st.iter
+           << " epochs; best held-out MAE " << st.loss << " ("
+           << st.best_model << ")";
+}
+
+}  // namespace lipkit

@@ -1,0 +1,274 @@
+// nnet/nnet-regress.h -- domain adaptation of an acoustic model to
+// blendshape-coefficient (BSC) regression, as in the paper: the acoustic
+// model is cut at its bottleneck, what remains is frozen, and a linear
+// regression head trained with mean absolute error (MAE) by minibatch SGD
+// maps the bottleneck features to the BSCs.  The same code trains the
+// paper's baseline, the same architecture from a random initialisation with
+// every layer trained.
+//
+// Training runs on the inputs of the trainable part only: the frozen
+// components below the lowest trainable one are fixed, so their outputs are
+// computed once per utterance and cached (in memory up to a budget, the rest
+// in an archive on disk), and each epoch trains on the cache.  With nothing
+// frozen (random initialisation) the cache holds the input transform's
+// output (normalised, spliced features).  With no cache the frozen part is
+// recomputed every epoch from the tables.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_NNET_NNET_REGRESS_H_
+#define LIPKIT_NNET_NNET_REGRESS_H_
+
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "nnet/nnet-loss-mae.h"
+#include "nnet/nnet-nnet.h"
+#include "nnet/nnet-train.h"
+#include "util/options-itf.h"
+
+namespace lipkit {
+
+// ------------------------------------------------------- building the model
+
+/// How the regressor is made from the acoustic model.
+struct RegressorOptions {
+  /// Index of the last component kept (the bottleneck); -1: automatic (see
+  /// FindBottleneck()).
+  int32 cut_at = -1;
+  /// Number of components with parameters directly below the head that are
+  /// trained too (0: only the head, as the paper).
+  int32 unfreeze_top = 0;
+  /// Re-initialise every layer and train all of them (the paper's baseline).
+  bool random_init = false;
+  /// Seed of --random-init and of a random head (--head-param-stddev).
+  uint32 seed = 777;
+  /// Standard deviation of the head's initial weights; 0 starts from zero
+  /// weights, so the initial model predicts the median of the training
+  /// targets (its bias), the best constant under MAE.
+  double head_param_stddev = 0.0;
+  void Register(OptionsItf *opts);
+  void Validate() const;
+  std::string ToString() const;
+};
+
+/// The automatic bottleneck rule.  The network must end in <Softmax> or
+/// <LogSoftmax> (an acoustic model).  The classification layer is the last
+/// <AffineTransform>/<LinearTransform> before the trailing parameter-free
+/// components; the bottleneck is, among the <AffineTransform> and
+/// <LinearTransform> components before the classification layer, the last
+/// one of the smallest output dim (the paper's 512-unit linear layer).
+/// Returns its index; throws, saying why, if there is none.
+int32 FindBottleneck(const Nnet<BaseFloat> &am);
+
+/// Builds the regressor body: components [0, cut_at] of `am` (cut_at < 0:
+/// FindBottleneck()), every one frozen; or with opts.random_init, every
+/// component with parameters re-initialised (RandomizeParams()) and left
+/// trainable; otherwise opts.unfreeze_top components with parameters from
+/// the top down are unfrozen.  Logs what was cut.  Throws if cut_at is out
+/// of range or unfreeze_top exceeds the trainable components available.
+void MakeRegressorBody(const Nnet<BaseFloat> &am, const RegressorOptions &opts,
+                       Nnet<BaseFloat> *body);
+
+/// Re-initialises every component with parameters as a prototype line with
+/// no options would (weights N(0, 1/fan-in), LeCun's initialisation, which
+/// SELU networks need; bias 0), in component order from `seed`.
+void RandomizeParams(uint32 seed, Nnet<BaseFloat> *nnet);
+
+/// Appends the regression head: an <AffineTransform> from the body's output
+/// dim to bias.size() outputs, weights N(0, stddev^2) (zero if stddev == 0)
+/// from `seed`, bias `bias`, trainable.
+void AppendRegressionHead(const VectorF &bias, double stddev, uint32 seed,
+                          Nnet<BaseFloat> *nnet);
+
+/// Index of the lowest trainable (updatable and not frozen) component;
+/// NumComponents() if there is none.
+int32 FirstTrainable(const Nnet<BaseFloat> &nnet);
+
+// ---------------------------------------------------------- the target data
+
+/// Which columns of the target matrices are learned.  `spec` is empty (all
+/// columns), a file of names (one per line, '#' comments, e.g.
+/// conf/bsc_names_speech32.txt), or a comma-separated list of names or of
+/// 0-based indices and inclusive ranges ("0:3,7").  Names are looked up in
+/// `names_file` (the names of the target archive's columns, e.g.
+/// conf/bsc_names_51.txt).  *columns gets the indices in the order given
+/// (empty for all columns); *names their names where known.
+void ResolveTargetColumns(const std::string &spec, const std::string &names_file,
+                          std::vector<int32> *columns,
+                          std::vector<std::string> *names);
+
+/// Checks one utterance and brings it to the form training uses: features
+/// of `input_dim` columns, finite; targets finite, with the selected
+/// `columns` (empty: all, and then `num_target_cols` columns if it is > 0);
+/// frame counts within `length_tolerance` of each other, both trimmed to the
+/// shorter.  Returns "" if usable, else the reason, naming the key and the
+/// sizes, for the caller's per-key warning.
+std::string PrepareRegressUtterance(const std::string &key, int32 input_dim,
+                                    const std::vector<int32> &columns,
+                                    int32 num_target_cols,
+                                    int32 length_tolerance, MatrixF *feats,
+                                    MatrixF *targets);
+
+/// Counts of one pass over the tables.
+struct RegressPassCounts {
+  int32 num_done = 0, num_failed = 0;
+  int64 num_frames = 0;
+};
+
+/// Reads a feature table and the matching target table (looked up by key)
+/// in feature order, from the `skip`-th key on, for `count` keys (-1: to the
+/// end).  Each usable utterance (PrepareRegressUtterance(); a key with no
+/// targets fails) goes to fn(key, feats, targets); each failure is a
+/// warning naming the key.  The target column count is fixed by the first
+/// usable utterance when `columns` is empty.  Throws if the tables cannot be
+/// read to the end.
+RegressPassCounts ForEachRegressUtterance(
+    const std::string &feats_rspecifier, const std::string &targets_rspecifier,
+    const std::vector<int32> &columns, int32 input_dim, int32 length_tolerance,
+    int32 skip, int32 count,
+    const std::function<void(const std::string &, const MatrixF &,
+                             const MatrixF &)> &fn);
+
+/// Per-column median of the target rows seen, estimated from a deterministic
+/// subsample of at most `max_rows` rows (every stride-th row, the stride
+/// doubling as the sample fills), so that memory stays bounded on any
+/// corpus.
+class TargetMedian {
+ public:
+  explicit TargetMedian(int32 max_rows = 65536) : max_rows_(max_rows) {}
+  void Add(const MatrixF &targets);
+  /// The medians (the lower middle value for an even count); throws if no
+  /// rows were seen.
+  void Get(VectorF *median) const;
+
+ private:
+  int32 max_rows_;
+  int64 seen_ = 0, stride_ = 1;
+  std::vector<VectorF> rows_;
+};
+
+/// The (input, target) frames of one data set, where the input is the
+/// activation at the bottom of the trainable part.  The first `max_bytes`
+/// are held in memory; the rest goes to an archive `spill_path` (binary
+/// float matrices, input and target columns side by side), which is needed
+/// only if the data exceed the budget and is deleted with the cache.
+class RegressCache {
+ public:
+  RegressCache(size_t max_bytes, const std::string &spill_path);
+  ~RegressCache();
+  void Add(const std::string &key, const MatrixF &inputs,
+           const MatrixF &targets);
+  /// Ends writing (closes the spill archive).
+  void Finish();
+  int32 NumUtterances() const { return num_utts_; }
+  int64 NumFrames() const { return num_frames_; }
+  size_t MemoryBytes() const { return mem_bytes_; }
+  /// Calls fn(inputs, targets) for every utterance: those in memory in an
+  /// order shuffled by `seed` (0: stored order), then those on disk in order.
+  void ForEach(uint32 seed,
+               const std::function<void(const MatrixF &, const MatrixF &)> &fn)
+      const;
+
+ private:
+  struct Utt {
+    MatrixF inputs, targets;
+  };
+  size_t max_bytes_, mem_bytes_ = 0;
+  std::string spill_path_;
+  std::vector<Utt> mem_;
+  struct Spill;
+  std::unique_ptr<Spill> spill_;
+  int32 num_utts_ = 0, num_spilled_ = 0, input_dim_ = -1;
+  int64 num_frames_ = 0;
+};
+
+// ---------------------------------------------------------------- training
+
+/// Creates directory `dir` (one level) unless it exists; throws on failure.
+void MakeDirectory(const std::string &dir);
+
+struct MaeTrainOptions {
+  int32 minibatch_size = 256;
+  /// Frames held in the shuffle buffer.
+  int32 randomizer_size = 32768;
+  int32 randomizer_seed = 777;
+  /// Learning rate of the mean gradient over a minibatch (see ComputeMae()).
+  double learn_rate = 0.1;
+  double momentum = 0.9;
+  /// Largest difference in frames between features and targets; the
+  /// longer one is trimmed.
+  int32 length_tolerance = 2;
+  /// Fraction of utterances allowed to fail before the run is an error.
+  double max_fail_frac = 0.0;
+  void Register(OptionsItf *opts);
+  void Validate() const;
+  std::string ToString() const;
+};
+
+/// Visits the utterances of one pass as fn(inputs, targets), inputs being
+/// the activations at the bottom of the trainable part.  `seed` varies the
+/// order between epochs where the source can (the cache); 0: fixed order.
+typedef std::function<void(
+    uint32 seed, const std::function<void(const MatrixF &, const MatrixF &)> &)>
+    RegressPass;
+
+/// A bounded buffer of (input, target) frames, filled, shuffled in place
+/// and drained in minibatches.  Rows hold input then target columns so that
+/// one swap moves both.
+class RegressShuffleBuffer {
+ public:
+  RegressShuffleBuffer(int32 capacity, int32 input_dim, int32 target_dim,
+                       uint32 seed);
+  int32 NumFrames() const { return end_ - begin_; }
+  bool Full() const { return NumFrames() >= capacity_; }
+  void Add(const MatrixF &inputs, const MatrixF &targets);
+  /// Fisher-Yates over the frames held.
+  void Shuffle();
+  /// Moves min(n, NumFrames()) frames from the front into the outputs.
+  void Take(int32 n, MatrixF *inputs, MatrixF *targets);
+
+ private:
+  int32 capacity_, input_dim_, target_dim_;
+  std::mt19937 rng_;
+  MatrixF rows_;
+  int32 begin_ = 0, end_ = 0;
+};
+
+struct MaeEpochResult {
+  MaeStats stats;
+  double seconds = 0.0;
+  double FramesPerSecond() const {
+    return seconds > 0 ? stats.num_frames / seconds : 0.0;
+  }
+};
+
+/// One pass: with `train`, shuffled minibatch SGD (momentum, `learn_rate`)
+/// of components [begin, end) on MAE; otherwise evaluation in order.  Every
+/// component below `begin` must be frozen or parameter-free (the pass
+/// supplies their output).  `expected_frames` (0 if unknown) gives progress
+/// lines an ETA.
+MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
+                           const MaeTrainOptions &opts, double learn_rate,
+                           uint32 seed, int64 expected_frames, int32 begin,
+                           Nnet<BaseFloat> *nnet);
+
+/// Trains with Kaldi nnet1's newbob schedule on held-out MAE, with the
+/// semantics of TrainNewbob() (nnet-train.h): an epoch is kept only if the
+/// held-out MAE went down, halving starts once the relative improvement is
+/// below start_halving_impr and training ends when, while halving, it is
+/// below end_halving_impr, or after max_iters.  No held-out pass
+/// (`heldout` empty): max_iters epochs at a constant rate.  With a
+/// non-empty `dir`, models (nnet.init, nnet.iter<N>), the state and
+/// curve.tsv go there and a later run resumes from them.  *nnet holds the
+/// initial model and receives the best one.
+void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
+                    const MaeTrainOptions &opts, const NewbobOptions &newbob,
+                    const std::string &dir, int32 begin,
+                    Nnet<BaseFloat> *nnet);
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_NNET_NNET_REGRESS_H_
