@@ -449,13 +449,13 @@ void RegressCache::Add(const std::string &key, const MatrixF &inputs,
   }
   if (spill_path_.empty())
     LK_ERR << "The cache of frozen-network outputs exceeds --cache-mb="
-           << max_bytes_ / (1 << 20) << " after " << num_utts_ - 1
+           << max_bytes_ / 1048576.0 << " after " << num_utts_ - 1
            << " utterances; raise --cache-mb, give --cache-dir (or "
            << "--checkpoint-dir) for the rest, or --cache-mb=0 to recompute "
            << "the frozen part every epoch";
   if (!spill_) {
     spill_.reset(new Spill(spill_path_));
-    LK_LOG << "Cache beyond " << max_bytes_ / (1 << 20) << " MB goes to "
+    LK_LOG << "Cache beyond " << max_bytes_ / 1048576.0 << " MB goes to "
            << spill_path_;
   }
   MatrixF both(inputs.rows(), inputs.cols() + targets.cols());

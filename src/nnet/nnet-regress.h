@@ -196,7 +196,7 @@ struct MaeTrainOptions {
   int32 randomizer_size = 32768;
   int32 randomizer_seed = 777;
   /// Learning rate of the mean gradient over a minibatch (see ComputeMae()).
-  double learn_rate = 0.1;
+  double learn_rate = 0.02;
   double momentum = 0.9;
   /// Largest difference in frames between features and targets; the
   /// longer one is trimmed.

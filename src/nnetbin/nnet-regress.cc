@@ -5,6 +5,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "base/log.h"
@@ -134,7 +135,7 @@ int main(int argc, char *argv[]) {
     auto spill = [&](const char *name) {
       return spill_dir.empty() ? std::string() : spill_dir + "/" + name;
     };
-    const size_t cache_bytes = static_cast<size_t>(cache_mb * 1048576.0);
+    const size_t cache_bytes = static_cast<size_t>(std::llround(cache_mb * 1048576.0));
     RegressCache train_cache(cache_bytes, spill("cache-train.ark")),
         cv_cache(cache_bytes, spill("cache-heldout.ark"));
     TargetMedian median;
@@ -174,7 +175,7 @@ int main(int argc, char *argv[]) {
       LK_LOG << "Cached " << train_cache.NumFrames() << " training and "
              << cv_cache.NumFrames() << " held-out frames of dim "
              << nnet.DimAt(begin) << " in " << timer.Elapsed() << " s ("
-             << (train_cache.MemoryBytes() + cv_cache.MemoryBytes()) / 1048576
+             << (train_cache.MemoryBytes() + cv_cache.MemoryBytes()) / 1048576.0
              << " MB in memory)";
       train_pass = [&](uint32 seed, const std::function<void(
                                         const MatrixF &, const MatrixF &)> &fn) {
