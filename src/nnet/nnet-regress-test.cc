@@ -278,6 +278,79 @@ TEST(RegressCache, SpillsBeyondTheBudgetAndReadsEverythingBack) {
                Error);
 }
 
+// Writes a Kaldi text archive of the matrices.
+void WriteTextArchive(const std::string &path,
+                      const std::vector<std::pair<std::string, MatrixF>> &m) {
+  std::ofstream os(path);
+  for (const auto &kv : m) {
+    os << kv.first << "  [\n";
+    for (Eigen::Index r = 0; r < kv.second.rows(); r++) {
+      os << " ";
+      for (Eigen::Index c = 0; c < kv.second.cols(); c++)
+        os << " " << kv.second(r, c);
+      os << (r + 1 == kv.second.rows() ? " ]\n" : "\n");
+    }
+  }
+}
+
+TEST(RegressDataSets, CachedAndRecomputedPassesDeliverTheSameFrames) {
+  Nnet<BaseFloat> body = FromProto(
+      "<AffineTransform> <InputDim> 3 <OutputDim> 4\n<Selu>\n"
+      "<LinearTransform> <OutputDim> 2\n", 4);
+  for (int32 c : {0, 2}) body.SetFrozen(c, true);
+  GaussRandom rng(8);
+  std::vector<std::pair<std::string, MatrixF>> feats, targets;
+  for (int32 u = 0; u < 5; u++) {
+    MatrixF f(6 + u, 3), t(6 + u, 2);
+    for (Eigen::Index i = 0; i < f.size(); i++) f.data()[i] = rng.Next();
+    for (Eigen::Index i = 0; i < t.size(); i++) t.data()[i] = rng.Uniform();
+    if (u == 3) t.conservativeResize(t.rows() + 1, Eigen::NoChange);  // trimmed
+    feats.emplace_back("u" + std::to_string(u), f);
+    targets.emplace_back("u" + std::to_string(u), t);
+  }
+  const std::string dir = ::testing::TempDir();
+  WriteTextArchive(dir + "/ds-feats.ark", feats);
+  WriteTextArchive(dir + "/ds-targets.ark", targets);
+  MaeTrainOptions topts;
+  // Sum over frames of (output, target) products: the same multiset of
+  // frames gives the same sums in any order.
+  auto collect = [&](const RegressPass &pass, double *frames, double *sum) {
+    *frames = *sum = 0;
+    pass(5, [&](const MatrixF &x, const MatrixF &t) {
+      ASSERT_EQ(x.cols(), 2);
+      ASSERT_EQ(x.rows(), t.rows());
+      *frames += x.rows();
+      *sum += (x.cast<double>().array() * t.cast<double>().array()).sum();
+    });
+  };
+  double f_cache, s_cache, f_stream, s_stream, f_cv, s_cv;
+  RegressDataOptions dopts;
+  dopts.held_out_utts = 1;
+  RegressDataSets cached(dopts, topts, "ark:" + dir + "/ds-feats.ark",
+                         "ark:" + dir + "/ds-targets.ark", {}, "", body, 3);
+  dopts.cache_mb = 0;
+  RegressDataSets streamed(dopts, topts, "ark:" + dir + "/ds-feats.ark",
+                           "ark:" + dir + "/ds-targets.ark", {}, "", body, 3);
+  collect(cached.Train(), &f_cache, &s_cache);
+  collect(streamed.Train(), &f_stream, &s_stream);
+  EXPECT_EQ(f_cache, 7 + 8 + 9 + 10);  // u0 held out
+  EXPECT_EQ(cached.TrainFrames(), 34);
+  EXPECT_EQ(f_stream, f_cache);
+  EXPECT_NEAR(s_stream, s_cache, 1e-4);
+  collect(cached.HeldOut(), &f_cv, &s_cv);
+  EXPECT_EQ(f_cv, 6);
+  VectorF m1, m2;
+  cached.GetTargetMedian(&m1);
+  streamed.GetTargetMedian(&m2);
+  EXPECT_EQ(m1, m2);
+  // Without a held-out set there is no held-out pass.
+  dopts.held_out_utts = 0;
+  RegressDataSets no_cv(dopts, topts, "ark:" + dir + "/ds-feats.ark",
+                        "ark:" + dir + "/ds-targets.ark", {}, "", body, 3);
+  EXPECT_FALSE(no_cv.HaveHeldOut());
+  EXPECT_FALSE(static_cast<bool>(no_cv.HeldOut()));
+}
+
 // Frames whose targets are an exact linear map of the frozen body's
 // bottleneck output: MAE training of the head must find the map.
 struct Synthetic {

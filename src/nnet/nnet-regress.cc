@@ -538,6 +538,169 @@ std::string MaeTrainOptions::ToString() const {
   return os.str();
 }
 
+// --------------------------------------------------------- RegressDataSets
+
+void RegressDataOptions::Register(OptionsItf *opts) {
+  opts->Register("cv-feats", &cv_feats, "Held-out feature rspecifier");
+  opts->Register("cv-targets", &cv_targets, "Held-out BSC targets rspecifier");
+  opts->Register("held-out-utts", &held_out_utts,
+                 "Hold out the first N utterances of the feature table "
+                 "instead of --cv-feats/--cv-targets");
+  opts->Register("cache-mb", &cache_mb,
+                 "Memory for the cached frozen-network outputs and targets, "
+                 "in MB; beyond it they go to --cache-dir; 0 with no "
+                 "--cache-dir: recompute the frozen part every epoch");
+  opts->Register("cache-dir", &cache_dir,
+                 "Directory for the part of the cache beyond --cache-mb "
+                 "(default: --checkpoint-dir); deleted at the end");
+}
+
+void RegressDataOptions::Validate() const {
+  if (cv_feats.empty() != cv_targets.empty())
+    LK_ERR << "--cv-feats and --cv-targets go together";
+  if (held_out_utts < 0) LK_ERR << "--held-out-utts must be >= 0";
+  if (held_out_utts > 0 && !cv_feats.empty())
+    LK_ERR << "Give --held-out-utts or --cv-feats/--cv-targets, not both";
+  if (!(cache_mb >= 0)) LK_ERR << "--cache-mb must be >= 0";
+}
+
+std::string RegressDataOptions::ToString() const {
+  std::ostringstream os;
+  os << "--cv-feats=" << cv_feats << " --cv-targets=" << cv_targets
+     << " --held-out-utts=" << held_out_utts << " --cache-mb=" << cache_mb
+     << " --cache-dir=" << cache_dir;
+  return os.str();
+}
+
+RegressDataSets::RegressDataSets(const RegressDataOptions &opts,
+                                 const MaeTrainOptions &train_opts,
+                                 const std::string &feats_rspecifier,
+                                 const std::string &targets_rspecifier,
+                                 const std::vector<int32> &columns,
+                                 const std::string &spill_dir,
+                                 const Nnet<BaseFloat> &regressor, int32 begin)
+    : feats_(feats_rspecifier), targets_(targets_rspecifier),
+      cv_feats_(opts.cv_feats.empty() ? feats_rspecifier : opts.cv_feats),
+      cv_targets_(opts.cv_feats.empty() ? targets_rspecifier : opts.cv_targets),
+      columns_(columns), length_tolerance_(train_opts.length_tolerance),
+      train_skip_(opts.held_out_utts),
+      cv_count_(opts.cv_feats.empty() ? opts.held_out_utts : -1),
+      input_dim_(regressor.InputDim()),
+      max_fail_frac_(train_opts.max_fail_frac),
+      have_cv_(opts.held_out_utts > 0 || !opts.cv_feats.empty()),
+      use_cache_(opts.cache_mb > 0 || !opts.cache_dir.empty()),
+      prefix_(regressor) {
+  opts.Validate();
+  LK_ASSERT(begin >= 0 && begin <= regressor.NumComponents());
+  while (prefix_.NumComponents() > begin)
+    prefix_.RemoveComponent(prefix_.NumComponents() - 1);
+  // The passes' inputs are computed once: nothing below `begin` may train.
+  LK_ASSERT(FirstTrainable(prefix_) == prefix_.NumComponents());
+  if (!use_cache_) {
+    // Checks every training utterance and samples the targets; the passes
+    // read the tables again.
+    RegressPassCounts c = Read(true, [&](const std::string &, const MatrixF &,
+                                         const MatrixF &t) { median_.Add(t); });
+    Check(c, true);
+    train_frames_ = c.num_frames;
+    return;
+  }
+  const std::string dir = opts.cache_dir.empty() ? spill_dir : opts.cache_dir;
+  if (!dir.empty()) MakeDirectory(dir);
+  const size_t bytes = static_cast<size_t>(std::llround(opts.cache_mb * 1048576.0));
+  train_cache_.reset(
+      new RegressCache(bytes, dir.empty() ? "" : dir + "/cache-train.ark"));
+  cv_cache_.reset(
+      new RegressCache(bytes, dir.empty() ? "" : dir + "/cache-heldout.ark"));
+  Timer timer;
+  int64 frames = 0;
+  ProgressLogger progress("frames through the frozen part", 0);
+  MatrixF x;
+  for (bool train : {true, false}) {
+    if (!train && !have_cv_) break;
+    RegressCache *cache = train ? train_cache_.get() : cv_cache_.get();
+    RegressPassCounts c = Read(
+        train, [&](const std::string &key, const MatrixF &f, const MatrixF &t) {
+          if (train) median_.Add(t);
+          cache->Add(key, RunPrefix(f, &x), t);
+          frames += t.rows();
+          progress.Update(frames);
+        });
+    cache->Finish();
+    Check(c, train);
+    if (train) train_frames_ = c.num_frames;
+  }
+  LK_LOG << "Cached " << train_cache_->NumFrames() << " training and "
+         << cv_cache_->NumFrames() << " held-out frames of dim "
+         << prefix_.OutputDim() << " in " << timer.Elapsed() << " s ("
+         << (train_cache_->MemoryBytes() + cv_cache_->MemoryBytes()) / 1048576.0
+         << " MB in memory)";
+}
+
+RegressDataSets::~RegressDataSets() = default;
+
+const MatrixF &RegressDataSets::RunPrefix(const MatrixF &feats,
+                                          MatrixF *x) const {
+  if (prefix_.NumComponents() == 0) return feats;
+  prefix_.Feedforward(feats, x);
+  return *x;
+}
+
+RegressPassCounts RegressDataSets::Read(
+    bool train, const std::function<void(const std::string &, const MatrixF &,
+                                         const MatrixF &)> &fn) const {
+  return ForEachRegressUtterance(
+      train ? feats_ : cv_feats_, train ? targets_ : cv_targets_, columns_,
+      input_dim_,
+      length_tolerance_, train ? train_skip_ : 0, train ? -1 : cv_count_, fn);
+}
+
+void RegressDataSets::Check(const RegressPassCounts &c, bool train) const {
+  const char *what = train ? "training" : "held-out";
+  const int32 total = c.num_done + c.num_failed;
+  if (c.num_done == 0)
+    LK_ERR << "No usable " << what << " utterances (" << c.num_failed
+           << " failed)";
+  if (c.num_failed > max_fail_frac_ * total)
+    LK_ERR << c.num_failed << " of " << total << " " << what
+           << " utterances failed (--max-fail-frac=" << max_fail_frac_ << ")";
+}
+
+RegressPass RegressDataSets::Train() const {
+  if (use_cache_)
+    return [this](uint32 seed, const std::function<void(const MatrixF &,
+                                                        const MatrixF &)> &fn) {
+      train_cache_->ForEach(seed, fn);
+    };
+  return [this](uint32, const std::function<void(const MatrixF &,
+                                                 const MatrixF &)> &fn) {
+    MatrixF x;
+    Check(Read(true, [&](const std::string &, const MatrixF &f,
+                         const MatrixF &t) {
+            fn(RunPrefix(f, &x), t);
+          }),
+          true);
+  };
+}
+
+RegressPass RegressDataSets::HeldOut() const {
+  if (!have_cv_) return RegressPass();
+  if (use_cache_)
+    return [this](uint32, const std::function<void(const MatrixF &,
+                                                   const MatrixF &)> &fn) {
+      cv_cache_->ForEach(0, fn);
+    };
+  return [this](uint32, const std::function<void(const MatrixF &,
+                                                 const MatrixF &)> &fn) {
+    MatrixF x;
+    Check(Read(false, [&](const std::string &, const MatrixF &f,
+                          const MatrixF &t) {
+            fn(RunPrefix(f, &x), t);
+          }),
+          false);
+  };
+}
+
 // ---------------------------------------------------- RegressShuffleBuffer
 
 RegressShuffleBuffer::RegressShuffleBuffer(int32 capacity, int32 input_dim,
@@ -671,7 +834,7 @@ std::string MaeCurveLine(int32 iter, double lr, const MaeEpochResult *tr,
 void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
                     const MaeTrainOptions &opts, const NewbobOptions &newbob,
                     const std::string &dir, int32 begin,
-                    Nnet<BaseFloat> *nnet) {
+                    Nnet<BaseFloat> *nnet, int64 train_frames) {
   opts.Validate();
   newbob.Validate();
   const bool have_cv = static_cast<bool>(heldout);
@@ -720,6 +883,7 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
       st.Write(state_file);
     }
   }
+  if (st.train_frames == 0) st.train_frames = train_frames;
   if (!have_cv && !st.done)
     LK_LOG << "No held-out set: training " << newbob.max_iters
            << " epochs at a constant learning rate";

@@ -185,11 +185,6 @@ class RegressCache {
   int64 num_frames_ = 0;
 };
 
-// ---------------------------------------------------------------- training
-
-/// Creates directory `dir` (one level) unless it exists; throws on failure.
-void MakeDirectory(const std::string &dir);
-
 struct MaeTrainOptions {
   int32 minibatch_size = 256;
   /// Frames held in the shuffle buffer.
@@ -208,12 +203,84 @@ struct MaeTrainOptions {
   std::string ToString() const;
 };
 
+// ---------------------------------------------------------------- data sets
+
 /// Visits the utterances of one pass as fn(inputs, targets), inputs being
 /// the activations at the bottom of the trainable part.  `seed` varies the
 /// order between epochs where the source can (the cache); 0: fixed order.
 typedef std::function<void(
     uint32 seed, const std::function<void(const MatrixF &, const MatrixF &)> &)>
     RegressPass;
+
+
+/// Where the training and held-out frames come from and how they are kept.
+struct RegressDataOptions {
+  /// Held-out tables (both or neither).
+  std::string cv_feats, cv_targets;
+  /// Or: hold out the first N utterances of the training tables.
+  int32 held_out_utts = 0;
+  /// Memory for the cached frozen-part outputs and targets, in MB.
+  double cache_mb = 4096;
+  /// Where the cache beyond cache_mb goes (default: the caller's directory).
+  std::string cache_dir;
+  void Register(OptionsItf *opts);
+  void Validate() const;
+  std::string ToString() const;
+};
+
+/// The training and held-out passes of regression training.  The passes
+/// deliver the output of components [0, begin) of the regressor, which are
+/// fixed (frozen or parameter-free).  With a cache (cache_mb > 0 or a
+/// cache_dir) the data are read and run through that part once, here; with
+/// neither, every pass reads the tables and runs it again.  Either way the
+/// constructor reads the training set once, checking every utterance
+/// (per-key warnings) and sampling the targets for their median.
+class RegressDataSets {
+ public:
+  /// `columns`: ResolveTargetColumns(); `spill_dir`: the directory for the
+  /// cache beyond the budget when opts.cache_dir is empty (may be empty).
+  /// Throws if a set has no usable utterance or more than
+  /// train_opts.max_fail_frac failed.
+  RegressDataSets(const RegressDataOptions &opts,
+                  const MaeTrainOptions &train_opts,
+                  const std::string &feats_rspecifier,
+                  const std::string &targets_rspecifier,
+                  const std::vector<int32> &columns,
+                  const std::string &spill_dir,
+                  const Nnet<BaseFloat> &regressor, int32 begin);
+  ~RegressDataSets();
+  RegressPass Train() const;
+  /// Empty if there is no held-out set.
+  RegressPass HeldOut() const;
+  bool HaveHeldOut() const { return have_cv_; }
+  /// Frames of one training pass.
+  int64 TrainFrames() const { return train_frames_; }
+  /// Per-column median of the training targets (the head's initial bias).
+  void GetTargetMedian(VectorF *median) const { median_.Get(median); }
+
+ private:
+  RegressPassCounts Read(bool train, const std::function<void(
+      const std::string &, const MatrixF &, const MatrixF &)> &fn) const;
+  void Check(const RegressPassCounts &c, bool train) const;
+  /// The output of the fixed components for `feats` (feats itself if none).
+  const MatrixF &RunPrefix(const MatrixF &feats, MatrixF *x) const;
+  std::string feats_, targets_, cv_feats_, cv_targets_;
+  std::vector<int32> columns_;
+  int32 length_tolerance_, train_skip_, cv_count_, input_dim_;
+  double max_fail_frac_;
+  bool have_cv_, use_cache_;
+  Nnet<BaseFloat> prefix_;  // components [0, begin)
+  TargetMedian median_;
+  std::unique_ptr<RegressCache> train_cache_, cv_cache_;
+  int64 train_frames_ = 0;
+};
+
+// ---------------------------------------------------------------- training
+
+/// Creates directory `dir` (one level) unless it exists; throws on failure.
+void MakeDirectory(const std::string &dir);
+
+
 
 /// A bounded buffer of (input, target) frames, filled, shuffled in place
 /// and drained in minibatches.  Rows hold input then target columns so that
@@ -263,11 +330,12 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
 /// (`heldout` empty): max_iters epochs at a constant rate.  With a
 /// non-empty `dir`, models (nnet.init, nnet.iter<N>), the state and
 /// curve.tsv go there and a later run resumes from them.  *nnet holds the
-/// initial model and receives the best one.
+/// initial model and receives the best one.  `train_frames` (0 if unknown)
+/// gives the first epoch's progress lines an ETA.
 void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
                     const MaeTrainOptions &opts, const NewbobOptions &newbob,
                     const std::string &dir, int32 begin,
-                    Nnet<BaseFloat> *nnet);
+                    Nnet<BaseFloat> *nnet, int64 train_frames = 0);
 
 }  // namespace lipkit
 
