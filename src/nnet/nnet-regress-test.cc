@@ -165,6 +165,8 @@ TEST(ResolveTargetColumns, NamesFilesListsAndIndices) {
   EXPECT_THROW(ResolveTargetColumns("jawOpen", "", &cols, &names), Error);
   EXPECT_THROW(ResolveTargetColumns("0,0", "", &cols, &names), Error);
   EXPECT_THROW(ResolveTargetColumns("4", all, &cols, &names), Error);
+  EXPECT_THROW(ResolveTargetColumns("/no/such/names.txt", all, &cols, &names),
+               Error);
 }
 
 TEST(PrepareRegressUtterance, TrimsWithinToleranceAndNamesTheKey) {

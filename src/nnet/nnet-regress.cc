@@ -235,6 +235,8 @@ void ResolveTargetColumns(const std::string &spec, const std::string &names_file
   std::vector<std::string> tokens;
   const bool is_file = spec.find(',') == std::string::npos &&
                        FileExists(spec);
+  if (!is_file && spec.find('/') != std::string::npos)
+    LK_ERR << "--target-columns: names file " << spec << " does not exist";
   if (is_file) tokens = read_names(spec);
   else SplitStringToVector(spec, ",", true, &tokens);
   if (tokens.empty()) LK_ERR << "--target-columns='" << spec << "' is empty";
