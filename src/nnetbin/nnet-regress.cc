@@ -1,0 +1,117 @@
+// nnetbin/nnet-regress.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 false positive inside its AVX-512 intrinsics (see nnet-component.cc).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <algorithm>
+#include <iostream>
+
+#include "base/log.h"
+#include "nnet/nnet-math.h"
+#include "nnet/nnet-regress.h"
+#include "util/kaldi-io.h"
+#include "util/parse-options.h"
+
+int main(int argc, char *argv[]) {
+  using namespace lipkit;
+  PreferFastBlasKernels(argv);
+  try {
+    const char *usage =
+        "Adapt an acoustic model to blendshape-coefficient (BSC) regression:\n"
+        "cut it at the bottleneck (--cut-at, or the last Affine/Linear layer\n"
+        "of the smallest output dim below the classification layer), freeze\n"
+        "what remains, append a linear head with as many outputs as target\n"
+        "columns and train it with mean absolute error by minibatch SGD and\n"
+        "the newbob schedule on held-out MAE (--unfreeze-top=k also trains\n"
+        "the k layers below the head; --random-init=true re-initialises and\n"
+        "trains every layer: the baseline).  The frozen part's outputs are\n"
+        "computed once and cached (--cache-mb, spill to --cache-dir).\n"
+        "Targets are float matrices, one row per feature frame.\n"
+        "\n"
+        "Usage: nnet-regress [options] <am-model-in> <feature-rspecifier> "
+        "<bsc-targets-rspecifier> <model-out>\n"
+        "e.g.: nnet-regress --held-out-utts=2 --max-iters=3 "
+        "../nnet/tiny.nnet ark:../nnet/feats.ark ark:bsc.ark -\n";
+    ParseOptions po(usage);
+    RegressorOptions reg;
+    MaeTrainOptions opts;
+    NewbobOptions newbob;
+    reg.Register(&po);
+    opts.Register(&po);
+    newbob.Register(&po);
+    RegressDataOptions data_opts;
+    data_opts.Register(&po);
+    std::string checkpoint_dir, target_columns, target_names;
+    int32 num_threads = 1;
+    bool binary = true;
+    po.Register("target-columns", &target_columns,
+                "Target columns to learn: a names file (one per line), or a "
+                "comma-separated list of names or 0-based indices (a:b "
+                "inclusive); empty: all");
+    po.Register("target-names", &target_names,
+                "Names of the target matrices' columns, one per line (e.g. "
+                "conf/bsc_names_51.txt), for names in --target-columns");
+    po.Register("checkpoint-dir", &checkpoint_dir,
+                "Directory for per-epoch models, state and curve.tsv; an "
+                "existing state there is resumed");
+    po.Register("binary", &binary, "Write the model in binary");
+    po.Register("num-threads", &num_threads, "OpenBLAS threads");
+    po.Read(argc, argv);
+    if (po.NumArgs() != 4) {
+      po.PrintUsage();
+      return 1;
+    }
+    reg.Validate();
+    opts.Validate();
+    newbob.Validate();
+    data_opts.Validate();
+    SetBlasThreads(num_threads);
+    const std::string feats = po.GetArg(2), targets = po.GetArg(3);
+
+    Nnet<BaseFloat> am, nnet;
+    am.Read(po.GetArg(1));
+    MakeRegressorBody(am, reg, &nnet);
+    std::vector<int32> columns;
+    std::vector<std::string> names;
+    ResolveTargetColumns(target_columns, target_names, &columns, &names);
+    // Everything below the lowest trainable component is fixed: the passes
+    // deliver its output.
+    const int32 begin = std::max(FirstTrainable(nnet), nnet.FrameLocalBegin());
+    LK_LOG << "Training components " << begin << ".." << nnet.NumComponents()
+           << " (the head is component " << nnet.NumComponents()
+           << ") on the output of components 0.." << begin - 1 << ", dim "
+           << nnet.DimAt(begin);
+    LK_LOG << "Options: " << reg.ToString() << " " << opts.ToString() << " "
+           << newbob.ToString() << " " << data_opts.ToString()
+           << " --num-threads=" << num_threads << " ("
+           << DescribeBlas() << ")";
+
+    RegressDataSets data(data_opts, opts, feats, targets, columns,
+                         checkpoint_dir, nnet, begin);
+    if (!data.HaveHeldOut())
+      LK_WARN << "No held-out set (--held-out-utts or --cv-feats): the "
+              << "learning rate is never halved";
+
+    VectorF bias;
+    data.GetTargetMedian(&bias);
+    if (!names.empty() && static_cast<size_t>(bias.size()) != names.size())
+      LK_ERR << "The targets have " << bias.size() << " columns but "
+             << target_names << " names " << names.size()
+             << "; give --target-columns";
+    AppendRegressionHead(bias, reg.head_param_stddev, reg.seed + 1, &nnet);
+    LK_LOG << "Regression head: " << nnet.DimAt(nnet.NumComponents() - 1)
+           << " -> " << nnet.OutputDim() << " (initial bias: the training "
+           << "targets' median)";
+    TrainMaeNewbob(data.Train(), data.HeldOut(), opts, newbob, checkpoint_dir,
+                   begin, &nnet, data.TrainFrames());
+    nnet.Write(po.GetArg(4), binary);
+    LK_LOG << "Wrote the regressor (" << nnet.NumComponents()
+           << " components, " << nnet.InputDim() << " -> " << nnet.OutputDim()
+           << ") to " << PrintableWxfilename(po.GetArg(4));
+    return 0;
+  } catch (const std::exception &e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  }
+}
