@@ -37,6 +37,8 @@ void MleDiagGmmOptions::Validate() const {
     LK_ERR << "--min-gaussian-occupancy must be >= 0";
 }
 
+double AccumDiagGmm::TotalOccupancy() const { return occupancy_.sum(); }
+
 void AccumDiagGmm::Resize(int32 num_gauss, int32 dim) {
   occupancy_.setZero(num_gauss);
   mean_accs_.setZero(num_gauss, dim);

@@ -40,7 +40,7 @@ class AccumDiagGmm {
   void AccumulateFromPosteriors(const MatrixF &feats, const MatrixF &posteriors);
   void Add(const AccumDiagGmm &other);
 
-  double TotalOccupancy() const { return occupancy_.sum(); }
+  double TotalOccupancy() const;
   const VectorD &occupancy() const { return occupancy_; }
   const MatrixD &mean_accs() const { return mean_accs_; }
   const MatrixD &variance_accs() const { return variance_accs_; }

@@ -15,8 +15,9 @@ int main(int argc, char *argv[]) {
   try {
     const char *usage =
         "Write equally spaced alignments of utterances (the first alignment of\n"
-        "flat-start training): the first pronunciation of each word, no\n"
-        "optional silence, frames shared equally between the HMM states.\n"
+        "flat-start training): the first pronunciation of each word, silence\n"
+        "at both ends with --optional-silence, frames shared equally between\n"
+        "the HMM states.\n"
         "The graph is built from the lexicon here (no compiled graphs).\n"
         "\n"
         "Usage: align-equal [options] <tree-in> <model-in> <lexicon-in> "
@@ -24,10 +25,14 @@ int main(int argc, char *argv[]) {
         "<alignments-wspecifier>\n"
         " <lexicon-in> is lang/phones/align_lexicon.int; transcriptions are "
         "word ids.\n"
-        "e.g.: align-equal tree 0.mdl lang/phones/align_lexicon.int "
+        "e.g.: align-equal --optional-silence=1 tree 0.mdl lang/phones/align_lexicon.int "
         "ark:feats.ark ark:text.int ark,t:-\n";
     ParseOptions po(usage);
     float max_fail_frac = 0.0f;
+    int32 silence_phone = 0;
+    po.Register("optional-silence", &silence_phone,
+                "Phone id of silence, put at the start and end of each "
+                "utterance (e.g. lang/phones/optional_silence.int); 0: none");
     po.Register("max-fail-frac", &max_fail_frac,
                 "Exit with success if at most this fraction of utterances "
                 "failed");
@@ -58,7 +63,7 @@ int main(int argc, char *argv[]) {
       std::string error;
       int32 num_frames = static_cast<int32>(feature_reader.Value().rows());
       if (!EqualAlign(trans_model, lexicon, transcript_reader.Value(key),
-                      num_frames, &ali, &error)) {
+                      num_frames, silence_phone, &ali, &error)) {
         LK_WARN << "Skipping utterance " << key << ": " << error;
         ++num_err;
         continue;

@@ -52,8 +52,10 @@ int main(int argc, char *argv[]) {
       WriteKaldiVector(os, binary, trans_accs);
       accs.Write(os, binary);
     });
+    double total = 0.0;  // a plain loop: see the note in gmm/diag-gmm.cc
+    for (Eigen::Index i = 0; i < trans_accs.size(); ++i) total += trans_accs[i];
     LK_LOG << "Summed " << po.NumArgs() - 1 << " statistics files; total count "
-           << trans_accs.sum() << ", Gaussian occupancy "
+           << total << ", Gaussian occupancy "
            << accs.TotalOccupancy();
     return 0;
   } catch (const std::exception &e) {

@@ -191,7 +191,7 @@ TEST(EqualAlign, SpreadsFramesOverStates) {
   lex.AddPronunciation(10, {1, 4});
   std::vector<int32> ali;
   std::string err;
-  ASSERT_TRUE(EqualAlign(tm, lex, {10}, 16, &ali, &err)) << err;
+  ASSERT_TRUE(EqualAlign(tm, lex, {10}, 16, 0, &ali, &err)) << err;
   ASSERT_EQ(ali.size(), 16u);
   std::vector<std::vector<int32>> split;
   ASSERT_TRUE(SplitToPhones(tm, ali, &split));
@@ -199,9 +199,20 @@ TEST(EqualAlign, SpreadsFramesOverStates) {
   // 8 states: phone 1 gets 3 * 16 / 8 = 6 frames.
   EXPECT_EQ(split[0].size(), 6u);
   EXPECT_EQ(tm.TransitionIdToPhone(split[1][0]), 4);
-  EXPECT_FALSE(EqualAlign(tm, lex, {10}, 7, &ali, &err));
+  EXPECT_FALSE(EqualAlign(tm, lex, {10}, 7, 0, &ali, &err));
   EXPECT_NE(err.find("too short"), std::string::npos);
-  EXPECT_FALSE(EqualAlign(tm, lex, {99}, 20, &ali, &err));
+  EXPECT_FALSE(EqualAlign(tm, lex, {99}, 20, 0, &ali, &err));
+  // With silence 4 (5 states) at both ends: 18 states, 36 frames, 2 each.
+  ASSERT_TRUE(EqualAlign(tm, lex, {10}, 36, 4, &ali, &err)) << err;
+  ASSERT_TRUE(SplitToPhones(tm, ali, &split));
+  ASSERT_EQ(split.size(), 4u);
+  EXPECT_EQ(tm.TransitionIdToPhone(split[0][0]), 4);
+  EXPECT_EQ(split[0].size(), 10u);
+  EXPECT_EQ(tm.TransitionIdToPhone(split[3][0]), 4);
+  // Too few frames for the silences: left out.
+  ASSERT_TRUE(EqualAlign(tm, lex, {10}, 17, 4, &ali, &err)) << err;
+  ASSERT_TRUE(SplitToPhones(tm, ali, &split));
+  EXPECT_EQ(split.size(), 2u);
 }
 
 }  // namespace

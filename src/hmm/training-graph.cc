@@ -321,7 +321,8 @@ void BuildLinearPhoneGraph(const TransitionModel &trans_model,
 
 bool EqualAlign(const TransitionModel &tm, const Lexicon &lexicon,
                 const std::vector<int32> &words, int32 num_frames,
-                std::vector<int32> *alignment, std::string *error) {
+                int32 silence_phone, std::vector<int32> *alignment,
+                std::string *error) {
   alignment->clear();
   const HmmTopology &topo = tm.GetTopo();
   // The state path: (transition-state, self-loop tid, tid to the next state).
@@ -329,13 +330,33 @@ bool EqualAlign(const TransitionModel &tm, const Lexicon &lexicon,
     int32 self_tid, next_tid;
   };
   std::vector<Step> path;
+  std::vector<int32> phones;
   for (int32 w : words) {
     const auto *prons = lexicon.Pronunciations(w);
     if (!prons) {
       *error = "word id " + std::to_string(w) + " is not in the lexicon";
       return false;
     }
-    for (int32 phone : (*prons)[0]) {
+    phones.insert(phones.end(), (*prons)[0].begin(), (*prons)[0].end());
+  }
+  if (silence_phone > 0) {
+    if (!topo.IsPhone(silence_phone)) {
+      *error = "silence phone " + std::to_string(silence_phone) +
+               " has no HMM topology";
+      return false;
+    }
+    // Silence at both ends trains the silence model from the first pass;
+    // it is left out when the utterance could not hold it.
+    int32 need = 0;
+    for (int32 p : phones) need += static_cast<int32>(topo.TopologyForPhone(p).size()) - 1;
+    need += 2 * (static_cast<int32>(topo.TopologyForPhone(silence_phone).size()) - 1);
+    if (num_frames >= need) {
+      phones.insert(phones.begin(), silence_phone);
+      phones.push_back(silence_phone);
+    }
+  }
+  {
+    for (int32 phone : phones) {
       if (!topo.IsPhone(phone)) {
         *error = "phone " + std::to_string(phone) + " has no HMM topology";
         return false;

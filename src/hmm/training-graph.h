@@ -86,14 +86,17 @@ void BuildLinearPhoneGraph(const TransitionModel &trans_model,
                            const TrainingGraphOptions &opts,
                            AlignGraph *graph);
 
-/// Kaldi's align-equal: the phones of the first pronunciation of each word,
-/// no optional silence, each phone through its states 0, 1, ..., n-1 when
-/// the topology allows it (else its shortest path), frames shared as
-/// equally as possible between the states.  False with *error set if a
-/// word is unknown or there are fewer frames than states.
+/// Kaldi's align-equal, made deterministic: the phones of the first
+/// pronunciation of each word, with `silence_phone` (if > 0) at the start
+/// and the end when there are frames enough for them; each phone through
+/// its states 0, 1, ..., n-1 when the topology allows it (else its shortest
+/// path), frames shared as equally as possible between the states.  False
+/// with *error set if a word is unknown or there are fewer frames than
+/// states.
 bool EqualAlign(const TransitionModel &trans_model, const Lexicon &lexicon,
                 const std::vector<int32> &words, int32 num_frames,
-                std::vector<int32> *alignment, std::string *error);
+                int32 silence_phone, std::vector<int32> *alignment,
+                std::string *error);
 
 }  // namespace lipkit
 

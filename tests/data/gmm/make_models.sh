@@ -8,12 +8,12 @@ cd "$(dirname "$0")"
 export PATH="$(cd ../../.. && pwd)/bin:$PATH"
 lex=lang/phones/align_lexicon.int
 gmm-init-mono --train-feats=ark:feats.ark lang/topo 13 0.mdl tree
-align-equal tree 0.mdl $lex ark:feats.ark ark:text.int ark:ali_equal.ark || true
+align-equal --optional-silence=1 tree 0.mdl $lex ark:feats.ark ark:text.int ark:ali_equal.ark || true
 gmm-acc-stats-ali 0.mdl ark:feats.ark ark:ali_equal.ark 0.acc
 head -n 5 text.int > text_a.int
 tail -n +6 text.int > text_b.int
-align-equal --max-fail-frac=1 tree 0.mdl $lex ark:feats.ark ark:text_a.int ark:ali_a.ark
-align-equal --max-fail-frac=1 tree 0.mdl $lex ark:feats.ark ark:text_b.int ark:ali_b.ark
+align-equal --optional-silence=1 --max-fail-frac=1 tree 0.mdl $lex ark:feats.ark ark:text_a.int ark:ali_a.ark
+align-equal --optional-silence=1 --max-fail-frac=1 tree 0.mdl $lex ark:feats.ark ark:text_b.int ark:ali_b.ark
 gmm-acc-stats-ali --max-fail-frac=1 0.mdl ark:feats.ark ark:ali_a.ark 0.1.acc
 gmm-acc-stats-ali --max-fail-frac=1 0.mdl ark:feats.ark ark:ali_b.ark 0.2.acc
 rm -f text_a.int text_b.int ali_a.ark ali_b.ark
