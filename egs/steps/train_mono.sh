@@ -54,8 +54,9 @@ done
 mkdir -p "$dir/log"
 echo "$nj" > "$dir/num_jobs"
 sdata=$data/split$nj
+# Split by speaker (per-speaker CMVN needs whole speakers in each part).
 if ! [ -d "$sdata" ] || [ "$data/feats.scp" -nt "$sdata" ]; then
-  utils/split_data.sh "$data" "$nj"
+  utils/split_data.sh --per-spk true "$data" "$nj"
 fi
 
 # The feature pipeline, saved for align_si.sh.
