@@ -339,6 +339,12 @@ bool TableWriter<Holder>::Open(const std::string &wspecifier) {
                    "records byte offsets in it)";
         return false;
       }
+      if (ark_name_.size() > 3 &&
+          ark_name_.compare(ark_name_.size() - 3, 3, ".gz") == 0) {
+        LK_WARN << "In " << wspecifier
+                << ": a gzip archive cannot be indexed by byte offsets";
+        return false;
+      }
       if (!ark_.Open(ark_name_, opts_.binary, false)) return false;
       if (!scp_.Open(scp_name_, false, false)) return false;
       break;
@@ -385,7 +391,12 @@ void TableWriter<Holder>::Write(const std::string &key, const T &value) {
   std::ostream &os = ark_.Stream();
   os << key << ' ';
   int64 offset = ark_.Position();
-  Holder::Write(os, opts_.binary, value);
+  try {
+    Holder::Write(os, opts_.binary, value);
+  } catch (const Error &e) {
+    LK_ERR << "Failed to write key '" << key << "' to "
+           << PrintableWxfilename(ark_name_) << ": " << e.message();
+  }
   if (opts_.flush) os.flush();
   if (os.fail())
     LK_ERR << "Write error on " << PrintableWxfilename(ark_name_)
