@@ -25,7 +25,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: bsc-fit-rgbd [options] <model> <rgbd-list-rspecifier> <bsc-wspecifier> "
         "<pose-wspecifier> [<residual-wspecifier>]\n"
-        "e.g.: bsc-fit-rgbd subject.mdl ark,t:rgbd.list ark:/dev/null ark,t:-\n";
+        "e.g.: bsc-fit-rgbd subject.mdl ark,t:rgbd.list ark:bsc.ark ark,t:pose.txt\n";
     ParseOptions po(usage);
     TrackerOptions opts;
     float max_lost_frac = 0.5f;

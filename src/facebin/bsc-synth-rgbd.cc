@@ -20,7 +20,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: bsc-synth-rgbd [options] <model> <bsc-rspecifier> <pose-rspecifier> <out-dir>\n"
         "e.g.: bsc-synth-rgbd --width=160 --height=120 --fx=130 --fy=130 --write-color=false "
-        "subject.mdl ark:bsc_true.ark ark:pose_true.ark /tmp/lipkit-synth-example\n";
+        "subject.mdl ark:bsc_true.ark ark:pose_true.ark synth-example\n";
     ParseOptions po(usage);
     SynthRgbdOptions opts;
     Camera cam;

@@ -25,7 +25,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: bsc-synth-trajectory [options] <model> <num-utts> <num-frames> "
         "<bsc-wspecifier> <pose-wspecifier>\n"
-        "e.g.: bsc-synth-trajectory subject.mdl 2 30 ark:/dev/null ark,t:-\n";
+        "e.g.: bsc-synth-trajectory subject.mdl 2 30 ark:bsc.ark ark,t:-\n";
     ParseOptions po(usage);
     TrajectoryOptions opts;
     uint32 seed = 1;
