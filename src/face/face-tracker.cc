@@ -7,6 +7,7 @@
 #include <cblas.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "base/log.h"
@@ -173,11 +174,33 @@ void FaceTracker::FindPairs(const DepthImage &depth, std::vector<Pair> *pairs) {
     if (iu < 0 || iv < 0 || iu >= cam_.width || iv >= cam_.height) continue;
     if (depth.At(iu, iv) == 0) continue;
     Vec3 q, nd;
-    if (!DepthNormalAt(depth, cam_, iu, iv, opts_.normal_radius, &q, &nd)) continue;
+    if (!CachedNormal(depth, iu, iv, &q, &nd)) continue;
     if ((p - q).squaredNorm() > max_d2) continue;
     if (nd.dot(nm) < cos_max) continue;
     pairs->push_back({i, q, nd});
   }
+}
+
+bool FaceTracker::CachedNormal(const DepthImage &depth, int32 u, int32 v, Vec3 *q, Vec3 *n) {
+  const std::size_t np = static_cast<std::size_t>(cam_.width) * cam_.height;
+  if (normal_stamp_.size() != np) {
+    normal_stamp_.assign(np, 0);
+    normal_cache_.assign(6 * np, 0.0f);
+  }
+  const std::size_t p = static_cast<std::size_t>(v) * cam_.width + u;
+  float *c = &normal_cache_[6 * p];
+  if (normal_stamp_[p] != frame_id_) {
+    normal_stamp_[p] = frame_id_;
+    if (DepthNormalAt(depth, cam_, u, v, opts_.normal_radius, q, n)) {
+      for (int d = 0; d < 3; ++d) c[d] = static_cast<float>((*q)(d)), c[3 + d] = static_cast<float>((*n)(d));
+    } else {
+      c[3] = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  if (std::isnan(c[3])) return false;
+  *q = Vec3(c[0], c[1], c[2]);
+  *n = Vec3(c[3], c[4], c[5]);
+  return true;
 }
 
 int32 FaceTracker::ValidLandmarks(const VectorF *uv) const {
@@ -456,6 +479,11 @@ FrameResult FaceTracker::TrackFrom(const DepthImage *depth, const VectorF *landm
 
 FrameResult FaceTracker::Solve(const DepthImage *depth, const VectorF *uv,
                                const VectorF &x_prev, const RigidTransform &pose_prev) {
+  // A new frame: invalidate the normal cache (stamp 0 is never current).
+  if (++frame_id_ == 0) {
+    std::fill(normal_stamp_.begin(), normal_stamp_.end(), 0);
+    frame_id_ = 1;
+  }
   FrameResult lost;
   lost.x = x_prev;
   lost.pose = pose_prev;

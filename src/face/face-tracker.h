@@ -108,6 +108,12 @@ class FaceTracker {
   void UpdateVisibility();
   MatrixF posed_, normals_;     // all vertices, camera space
   std::vector<char> visible_;   // per vertex, from UpdateVisibility()
+  // Depth normals are fitted once per pixel and frame: the ICP and BSC
+  // steps of one frame revisit mostly the same pixels.
+  bool CachedNormal(const DepthImage &depth, int32 u, int32 v, Vec3 *q, Vec3 *n);
+  std::vector<uint32> normal_stamp_;
+  std::vector<float> normal_cache_;  // 6 per pixel: point, normal (or NaN)
+  uint32 frame_id_ = 0;
   std::vector<float> cell_depth_;
   VectorF x_;
   RigidTransform pose_;
