@@ -169,3 +169,35 @@ TEST(FaceRenderer, RendersTheGenericFace) {
 }
 
 }  // namespace lipkit
+
+namespace lipkit {
+
+TEST(RenderPortrait, ViewsDifferAndPanelsConcatenate) {
+  std::vector<std::string> names;
+  ReadNamesFile("models/arkit51_names.txt", &names);
+  BlendshapeModel m;
+  GenericModelOptions go;
+  go.grid_spacing = 6;
+  MakeGenericModel(names, go, &m);
+  VectorF x = VectorF::Zero(m.NumShapes());
+  RgbImage front, side, both;
+  RenderPortrait(m, x, RigidTransform(), 120, 100, 0, &front);
+  RenderPortrait(m, x, RigidTransform(), 120, 100, 35, &side);
+  ASSERT_EQ(front.width, 120);
+  ASSERT_EQ(front.height, 100);
+  // The face is centred and fills a good part of the frame.
+  int32 lit = 0;
+  for (int32 y = 0; y < 100; ++y)
+    for (int32 xx = 0; xx < 120; ++xx) lit += front.At(xx, y, 0) > 120;
+  EXPECT_GT(lit, 2000);
+  EXPECT_GT(front.At(60, 50, 0), 120);
+  int32 differ = 0;
+  for (std::size_t i = 0; i < front.data.size(); ++i) differ += front.data[i] != side.data[i];
+  EXPECT_GT(differ, 1000);
+  HConcat({front, side}, &both);
+  ASSERT_EQ(both.width, 240);
+  EXPECT_EQ(both.At(130, 40, 1), side.At(10, 40, 1));
+  EXPECT_EQ(both.At(10, 40, 2), front.At(10, 40, 2));
+}
+
+}  // namespace lipkit

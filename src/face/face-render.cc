@@ -189,6 +189,47 @@ void FaceRenderer::NoisyDepth(const SensorNoiseOptions &opts, std::mt19937 *rng,
     }
 }
 
+void RenderPortrait(const BlendshapeModel &model, const VectorF &x, const RigidTransform &pose,
+                    int32 width, int32 height, double yaw_deg, RgbImage *img) {
+  Camera cam;
+  cam.width = width;
+  cam.height = height;
+  cam.fx = cam.fy = 2.2 * std::min(width, height);
+  cam.cx = 0.5 * (width - 1);
+  cam.cy = 0.5 * (height - 1);
+  // Centre the face (the neutral's bounding box) in front of the camera.
+  Vec3 lo(1e30, 1e30, 1e30), hi(-1e30, -1e30, -1e30);
+  for (int32 i = 0; i < model.NumVertices(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      lo(d) = std::min<double>(lo(d), model.Neutral()(i, d));
+      hi(d) = std::max<double>(hi(d), model.Neutral()(i, d));
+    }
+  Vec3 centre = 0.5 * (lo + hi);
+  RigidTransform view;
+  view.rotation = RotationFromVector(Vec3(0, yaw_deg * M_PI / 180.0, 0)) * pose.rotation;
+  view.translation = Vec3(0, 0, -600.0) - view.rotation * centre;
+  MatrixF verts;
+  PosedMesh(model, x, view, &verts);
+  FaceRenderer r(cam);
+  r.Render(verts, model.Triangles(), model.Colors(), img);
+}
+
+void HConcat(const std::vector<RgbImage> &parts, RgbImage *out) {
+  int32 w = 0, h = parts.empty() ? 0 : parts[0].height;
+  for (const RgbImage &p : parts) {
+    LK_ASSERT(p.height == h && p.channels == 3);
+    w += p.width;
+  }
+  out->Resize(w, h, 3);
+  int32 x0 = 0;
+  for (const RgbImage &p : parts) {
+    for (int32 y = 0; y < h; ++y)
+      std::copy(&p.data[static_cast<std::size_t>(y) * p.width * 3],
+                &p.data[static_cast<std::size_t>(y + 1) * p.width * 3], &out->At(x0, y, 0));
+    x0 += p.width;
+  }
+}
+
 void ProjectLandmarks(const MatrixF &verts, const std::vector<int32> &landmarks,
                       const Camera &cam, float noise_px, std::mt19937 *rng,
                       VectorF *uv) {

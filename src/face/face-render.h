@@ -70,6 +70,16 @@ void ProjectLandmarks(const MatrixF &verts, const std::vector<int32> &landmarks,
                       const Camera &cam, float noise_px, std::mt19937 *rng,
                       VectorF *uv);
 
+/// Renders model(x) as a portrait: the head `distance` mm in front of a
+/// camera of the given size (focal length chosen so the face fills the
+/// frame), turned by `yaw_deg` about the vertical axis (0 front, 35 a
+/// three-quarter view) after `pose` (identity for a still head).
+void RenderPortrait(const BlendshapeModel &model, const VectorF &x, const RigidTransform &pose,
+                    int32 width, int32 height, double yaw_deg, RgbImage *img);
+
+/// Places images side by side (equal heights), left to right.
+void HConcat(const std::vector<RgbImage> &parts, RgbImage *out);
+
 /// Camera-space vertices of model(x) under pose.
 void PosedMesh(const BlendshapeModel &model, const VectorF &x,
                const RigidTransform &pose, MatrixF *verts);
