@@ -164,18 +164,6 @@ TEST(FaceTracker, RecoversAfterTheFaceIsLost) {
   EXPECT_LE(e.rot_deg, 1.0);
 }
 
-TEST(FaceTracker, DISABLED_Sweep) {
-  for (int c = 0; c < 4; ++c) {
-    SensorNoiseOptions n;
-    TrackerOptions o;
-    if (c == 1) o.l1_weight = 20;
-    if (c == 2) o.l1_weight = 5;
-    if (c == 3) o.temporal_weight = 10;
-    Errors e = RunScenario(n, 120, 7, {}, o, 2);
-    std::printf("case %d: MAE %.4f rot %.3f trans %.3f\n", c, e.mae, e.rot_deg, e.trans_mm);
-  }
-}
-
 TEST(FaceTracker, RejectsDepthOfTheWrongSize) {
   Camera cam;
   FaceTracker tracker(Subject(), cam, TrackerOptions());

@@ -347,17 +347,47 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
 }
 
 void ModelDistance(const BlendshapeModel &a, const BlendshapeModel &b,
-                   const std::vector<int32> &shapes, double *neutral_rms, double *delta_rms) {
+                   const std::vector<int32> &shapes, bool rigid_align, double *neutral_rms,
+                   double *delta_rms) {
   if (a.NumVertices() != b.NumVertices() || a.NumShapes() != b.NumShapes())
     LK_ERR << "models differ in size: " << a.NumVertices() << " vs " << b.NumVertices()
            << " vertices, " << a.NumShapes() << " vs " << b.NumShapes() << " shapes";
-  *neutral_rms = std::sqrt((a.Neutral() - b.Neutral()).squaredNorm() / a.NumVertices());
+  const int32 nv = a.NumVertices();
+  // Fixed-size arithmetic only: GCC 12 warns spuriously on Eigen's
+  // AVX-512 reductions over dynamic matrices.
+  std::vector<Vec3> pa(nv), pb(nv);
+  Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
+  for (int32 i = 0; i < nv; ++i) {
+    pa[i] = Vec3(a.Neutral()(i, 0), a.Neutral()(i, 1), a.Neutral()(i, 2));
+    pb[i] = Vec3(b.Neutral()(i, 0), b.Neutral()(i, 1), b.Neutral()(i, 2));
+    ca += pa[i] / nv;
+    cb += pb[i] / nv;
+  }
+  Mat3 rot = Mat3::Identity();
+  if (rigid_align) {
+    // Kabsch: the rotation and translation taking a's neutral nearest b's.
+    Mat3 h = Mat3::Zero();
+    for (int32 i = 0; i < nv; ++i) h += (pa[i] - ca) * (pb[i] - cb).transpose();
+    Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 d = Mat3::Identity();
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
+    rot = svd.matrixV() * d * svd.matrixU().transpose();
+    for (int32 i = 0; i < nv; ++i) pa[i] = rot * (pa[i] - ca) + cb;
+  }
+  double sn = 0;
+  for (int32 i = 0; i < nv; ++i) sn += (pa[i] - pb[i]).squaredNorm();
+  *neutral_rms = std::sqrt(sn / nv);
   std::vector<int32> ks = shapes;
   if (ks.empty())
     for (int32 k = 0; k < a.NumShapes(); ++k) ks.push_back(k);
   double s = 0;
-  for (int32 k : ks) s += (a.Deltas().col(k) - b.Deltas().col(k)).squaredNorm();
-  *delta_rms = std::sqrt(s / (ks.size() * a.NumVertices()));
+  for (int32 k : ks)
+    for (int32 i = 0; i < nv; ++i) {
+      Vec3 da(a.Deltas()(3 * i, k), a.Deltas()(3 * i + 1, k), a.Deltas()(3 * i + 2, k));
+      Vec3 db(b.Deltas()(3 * i, k), b.Deltas()(3 * i + 1, k), b.Deltas()(3 * i + 2, k));
+      s += (rot * da - db).squaredNorm();
+    }
+  *delta_rms = std::sqrt(s / (ks.size() * nv));
 }
 
 }  // namespace lipkit

@@ -48,9 +48,13 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
                       BlendshapeModel *subject);
 
 /// RMS vertex distance (mm) between two models' neutrals, and between their
-/// deltas of the shapes listed in `shapes` (all if empty).
+/// deltas of the shapes listed in `shapes` (all if empty).  With
+/// `rigid_align`, a's neutral is first rigidly aligned to b's (least
+/// squares): the data fix a face only up to the head pose, so a rigid offset
+/// of the whole neutral is not an error of shape.
 void ModelDistance(const BlendshapeModel &a, const BlendshapeModel &b,
-                   const std::vector<int32> &shapes, double *neutral_rms, double *delta_rms);
+                   const std::vector<int32> &shapes, bool rigid_align, double *neutral_rms,
+                   double *delta_rms);
 
 }  // namespace lipkit
 

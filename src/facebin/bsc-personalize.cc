@@ -65,12 +65,15 @@ int main(int argc, char *argv[]) {
         for (const auto &e : ex) u = u || e.weights.col(k).squaredNorm() > 0;
         if (u) used.push_back(k);
       }
-      double gn, gd, pn, pd;
-      ModelDistance(generic, truth, used, &gn, &gd);
-      ModelDistance(subject, truth, used, &pn, &pd);
-      LK_LOG << "Distance to the true model, RMS over vertices: neutral " << gn
-             << " mm (generic) -> " << pn << " mm (personalised); deltas of the "
-             << used.size() << " example shapes " << gd << " mm -> " << pd << " mm";
+      for (bool align : {false, true}) {
+        double gn, gd, pn, pd;
+        ModelDistance(generic, truth, used, align, &gn, &gd);
+        ModelDistance(subject, truth, used, align, &pn, &pd);
+        LK_LOG << "Distance to the true model" << (align ? " after rigid alignment" : "")
+               << ", RMS over vertices: neutral " << gn << " mm (generic) -> " << pn
+               << " mm (personalised); deltas of the " << used.size() << " example shapes "
+               << gd << " mm -> " << pd << " mm";
+      }
     }
     LK_LOG << "Personalised from " << ex.size() << " sequences, " << num_fail << " skipped";
     return num_fail == 0 ? 0 : 1;
