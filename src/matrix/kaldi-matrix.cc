@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <type_traits>
 #include <vector>
@@ -29,6 +30,18 @@ const int64 kMaxElements = std::numeric_limits<int32>::max();
 template <typename Real>
 const char *RealName() {
   return std::is_same<Real, float>::value ? "float" : "double";
+}
+
+// Allocates a rows x cols matrix; a corrupt header can ask for more memory
+// than there is, which becomes an error naming the sizes.
+template <typename M>
+void Allocate(int64 rows, int64 cols, const std::string &token, M *m) {
+  try {
+    m->resize(rows, cols);
+  } catch (const std::bad_alloc &) {
+    LK_ERR << "Reading " << token << ": cannot allocate " << rows << " x "
+           << cols << " (corrupt header?)";
+  }
 }
 
 template <typename Real>
@@ -65,10 +78,13 @@ void CheckDims(int64 rows, int64 cols, const std::string &token) {
 }
 
 // Reads rows*cols raw values of type T in one read() call, so large
-// matrices are read at the speed of the stream.
+// matrices are read at the speed of the stream.  rows < 0 means a vector
+// of cols elements (for the error message).
 template <typename T>
 void ReadRawBlock(std::istream &is, int32 rows, int32 cols,
                   const std::string &token, T *data) {
+  const bool vector = rows < 0;
+  if (vector) rows = 1;
   std::streamsize bytes =
       static_cast<std::streamsize>(rows) * cols * sizeof(T);
   if (bytes == 0) return;
@@ -76,6 +92,10 @@ void ReadRawBlock(std::istream &is, int32 rows, int32 cols,
   if (is.gcount() != bytes) {
     std::streamsize got = is.gcount();
     std::streamsize row_bytes = static_cast<std::streamsize>(cols) * sizeof(T);
+    if (vector)
+      LK_ERR << "Reading " << token << ": truncated: expected " << cols << " "
+             << RealName<T>() << "s, got end of file after "
+             << got / static_cast<std::streamsize>(sizeof(T));
     LK_ERR << "Reading " << token << ": truncated: expected " << rows << "x"
            << cols << " " << RealName<T>() << "s, got end of file after row "
            << (got / row_bytes) << " (" << got << " of " << bytes
@@ -305,14 +325,16 @@ void ReadKaldiMatrix(std::istream &is, bool binary, Matrix<Real> *m) {
       return;
     }
     if (token == MatrixToken<Real>()) {
-      m->resize(rows, cols);
+      Allocate(rows, cols, token, m);
       ReadRawBlock(is, rows, cols, token, m->data());
     } else if (token == "FM") {
-      Matrix<float> tmp(rows, cols);
+      Matrix<float> tmp;
+      Allocate(rows, cols, token, &tmp);
       ReadRawBlock(is, rows, cols, token, tmp.data());
       *m = tmp.template cast<Real>();
     } else {
-      Matrix<double> tmp(rows, cols);
+      Matrix<double> tmp;
+      Allocate(rows, cols, token, &tmp);
       ReadRawBlock(is, rows, cols, token, tmp.data());
       *m = tmp.template cast<Real>();
     }
@@ -361,17 +383,19 @@ void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v) {
   if (token != "FV" && token != "DV")
     LK_ERR << "Reading vector: expected token FV or DV, got '" << token << "'";
   int32 dim = ReadDim(is, "dimension", token);
-  CheckDims(1, dim, token);
+  if (dim < 0) LK_ERR << "Reading " << token << ": impossible dimension " << dim;
   if (token == VectorToken<Real>()) {
-    v->resize(dim);
-    ReadRawBlock(is, 1, dim, token, v->data());
+    Allocate(dim, 1, token, v);
+    ReadRawBlock(is, -1, dim, token, v->data());
   } else if (token == "FV") {
-    Vector<float> tmp(dim);
-    ReadRawBlock(is, 1, dim, token, tmp.data());
+    Vector<float> tmp;
+    Allocate(dim, 1, token, &tmp);
+    ReadRawBlock(is, -1, dim, token, tmp.data());
     *v = tmp.template cast<Real>();
   } else {
-    Vector<double> tmp(dim);
-    ReadRawBlock(is, 1, dim, token, tmp.data());
+    Vector<double> tmp;
+    Allocate(dim, 1, token, &tmp);
+    ReadRawBlock(is, -1, dim, token, tmp.data());
     *v = tmp.template cast<Real>();
   }
 }
@@ -381,7 +405,7 @@ void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v) {
 namespace {
 
 // Parses "a:b", ":", "a:" or ":b" (inclusive) against [0, size).
-// `tolerance` extra indices past the end are allowed and clipped, as Kaldi
+// A last index below size + tolerance is allowed and clipped, as Kaldi
 // allows for rows (segments rounded to 10 ms may overrun by a frame or two).
 void ParseOneRange(const std::string &full, const std::string &part,
                    const char *what, int32 size, int32 tolerance,

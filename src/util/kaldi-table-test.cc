@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -117,6 +119,33 @@ TEST(Table, PipesInBothDirections) {
   std::string gz = Tmp("p.ark.gz");
   WriteAll("ark:| gzip -c > " + gz, data);
   EXPECT_EQ(ReadAll("ark:gunzip -c " + gz + " |"), data);
+}
+
+TEST(Table, GzipFilesAreReadAndWrittenDirectly) {
+  VecMap data = SampleData();
+  std::string gz = Tmp("direct.ark.gz");
+  WriteAll("ark:" + gz, data);
+  EXPECT_EQ(ReadAll("ark:" + gz), data);
+  // It is a real gzip file: the gzip tool reads it.
+  EXPECT_EQ(ReadAll("ark:gunzip -c " + gz + " |"), data);
+  Int32VectorWriter w;
+  EXPECT_FALSE(w.Open("ark,scp:" + gz + "," + Tmp("direct.scp")));
+  {
+    std::ofstream os(Tmp("gzoffset.scp"));
+    os << "a " << gz << ":2\n";
+  }
+  EXPECT_THROW(ReadAll("scp:" + Tmp("gzoffset.scp")), Error);
+}
+
+TEST(WriteFileAtomic, WritesThroughDevicesAndKeepsGzip) {
+  WriteFileAtomic("/dev/null", "discarded");
+  struct stat st;
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/null was replaced";
+  std::string gz = Tmp("atomic.txt.gz");
+  WriteFileAtomic(gz, "hello\n");
+  EXPECT_EQ(ReadWholeFile("gunzip -c " + gz + " |"), "hello\n");
+  EXPECT_EQ(ReadWholeFile(gz), "hello\n");
 }
 
 TEST(Table, FailingOutputPipeMakesCloseFail) {
