@@ -90,20 +90,27 @@ RealFft::~RealFft() {
   fftwf_free(out_);
 }
 
+namespace {
+
 // Split-radix decimation in frequency, in place on separate real and
-// imaginary parts; the output is in bit-reversed order.
-void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
-  if (logn == 0) return;
-  if (logn == 1) {
+// imaginary parts; the output is in bit-reversed order.  The size 2^L is a
+// template argument so that the recursion is resolved when compiling (no
+// calls for the many small sub-transforms); the arithmetic is the same.
+template <int L>
+void SplitRadixLevel(float *xr, float *xi,
+                     const std::vector<std::vector<float>> &tables) {
+  (void)tables;
+  if constexpr (L == 0) {
+    (void)xr;
+    (void)xi;
+  } else if constexpr (L == 1) {
     float t = xr[0] + xr[1];
     xr[1] = xr[0] - xr[1];
     xr[0] = t;
     t = xi[0] + xi[1];
     xi[1] = xi[0] - xi[1];
     xi[0] = t;
-    return;
-  }
-  if (logn == 2) {
+  } else if constexpr (L == 2) {
     for (int32 a = 0; a < 2; a++) {
       float t = xr[a] + xr[a + 2];
       xr[a + 2] = xr[a] - xr[a + 2];
@@ -123,9 +130,8 @@ void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
     xr[3] = xr[2] - xi[3];
     xr[2] = t1;
     xi[3] = t2;
-    return;
-  }
-  const int32 m = 1 << logn, m2 = m / 2, m4 = m / 4, m8 = m / 8;
+  } else {
+  constexpr int32 m = 1 << L, m2 = m / 2, m4 = m / 4, m8 = m / 8;
   // Butterflies of the first half against the second.
   for (int32 k = 0; k < m2; k++) {
     float t = xr[k] + xr[k + m2];
@@ -148,7 +154,7 @@ void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
   // Twiddles w^k and w^3k on the two quarters, three multiplications each.
   const float sqhalf = static_cast<float>(M_SQRT1_2);
   const int32 nel = m4 - 2;
-  const float *t = logn >= 4 ? tables_[logn].data() : nullptr;
+  const float *t = L >= 4 ? tables[L].data() : nullptr;
   // Table entry j belongs to k = j + 1 below m/8 and to k = j + 2 above it
   // (m/8 itself uses sqrt(1/2)); two branch-free loops that vectorize.
   auto rotate = [&](int32 k_begin, int32 k_end, int32 j_offset) {
@@ -179,10 +185,33 @@ void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
     bi[k] = -sqhalf * (br[k] + bi[k]);
     br[k] = u;
   }
-  SplitRadix(xr, xi, logn - 1);
-  SplitRadix(xr + m2, xi + m2, logn - 2);
-  SplitRadix(xr + m2 + m4, xi + m2 + m4, logn - 2);
+  SplitRadixLevel<L - 1>(xr, xi, tables);
+  SplitRadixLevel<L - 2>(xr + m2, xi + m2, tables);
+  SplitRadixLevel<L - 2>(xr + m2 + m4, xi + m2 + m4, tables);
+  }
 }
+
+}  // namespace
+
+void RealFft::SplitRadix(float *xr, float *xi, int32 logn) const {
+  switch (logn) {
+#define LK_SPLIT_RADIX_CASE(L) \
+  case L:                      \
+    SplitRadixLevel<L>(xr, xi, tables_); \
+    break;
+    LK_SPLIT_RADIX_CASE(0) LK_SPLIT_RADIX_CASE(1) LK_SPLIT_RADIX_CASE(2)
+    LK_SPLIT_RADIX_CASE(3) LK_SPLIT_RADIX_CASE(4) LK_SPLIT_RADIX_CASE(5)
+    LK_SPLIT_RADIX_CASE(6) LK_SPLIT_RADIX_CASE(7) LK_SPLIT_RADIX_CASE(8)
+    LK_SPLIT_RADIX_CASE(9) LK_SPLIT_RADIX_CASE(10) LK_SPLIT_RADIX_CASE(11)
+    LK_SPLIT_RADIX_CASE(12) LK_SPLIT_RADIX_CASE(13) LK_SPLIT_RADIX_CASE(14)
+    LK_SPLIT_RADIX_CASE(15)
+#undef LK_SPLIT_RADIX_CASE
+    default:
+      LK_ERR << "FFT of 2^" << logn + 1 << " points is too large";
+  }
+}
+
+
 
 void RealFft::PowerSpectrum(float *power) {
   const int32 n = n_, n2 = n / 2;
