@@ -23,8 +23,10 @@ void FrameExtractionOptions::Register(OptionsItf *opts) {
                  "Frame shift in ms (truncated to whole samples)");
   opts->Register("frame-rate", &frame_rate,
                  "If > 0, frames per second at an exact rate: frame t starts "
-                 "at sample round(t * sample-frequency / frame-rate); "
-                 "overrides --frame-shift");
+                 "at sample round(t * sample-frequency / frame-rate), so it "
+                 "refers to time t / frame-rate, the time of video frame t "
+                 "(with --snip-edges=false it is centred on (t + 1/2) / "
+                 "frame-rate); overrides --frame-shift");
   opts->Register("preemphasis-coefficient", &preemph_coeff,
                  "Coefficient for use in signal preemphasis");
   opts->Register("remove-dc-offset", &remove_dc_offset,
