@@ -123,7 +123,8 @@ bool ComputeUtteranceFeatures(const std::string &key, WaveSource *wave,
     LK_WARN << "Utterance " << key << " is shorter than one frame: wrote an "
             << "empty matrix";
   wave->Close();
-  if (*duration < 0) *duration = 0;  // pipes: not known from the header
+  // Pipes: the length is known once read (in samples at the output rate).
+  if (*duration < 0) *duration = extractor.LastNumSamples() / double(fopts.samp_freq);
   return true;
 }
 

@@ -48,6 +48,7 @@ int64 StreamingFeatureExtractor::Run(
     while (!at_end) read_block();
     num_samples = static_cast<int64>(buf_.size());
   }
+  last_num_samples_ = num_samples;
   const int64 num_frames = geometry_.NumFrames(num_samples);
   if (num_frames_known) num_frames_known(num_frames);
   const int32 len = geometry_.FrameLength();

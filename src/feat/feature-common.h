@@ -74,6 +74,8 @@ class StreamingFeatureExtractor {
   int64 Run(SampleSource *source,
             const std::function<void(int64 num_frames)> &num_frames_known,
             const std::function<void(const float *row)> &row);
+  /// Number of samples of the signal of the last Run().
+  int64 LastNumSamples() const { return last_num_samples_; }
   /// Convenience: all frames of a signal in memory as a matrix.
   void Compute(const float *wave, int64 n, MatrixF *features);
 
@@ -83,6 +85,7 @@ class StreamingFeatureExtractor {
   FrameGeometry geometry_;
   std::vector<float> window_;
   int64 block_size_;
+  int64 last_num_samples_ = 0;
   std::vector<float> buf_, feature_;
 };
 
