@@ -170,4 +170,12 @@ FeatureTableStats ComputeFeatureTable(FrameFeatureComputer *computer,
   return stats;
 }
 
+int FeatureTableExitStatus(const FeatureTableStats &stats) {
+  LK_LOG << "Done " << stats.num_done << " out of "
+         << stats.num_done + stats.num_failed + stats.num_skipped
+         << " utterances (" << stats.num_failed << " failed, "
+         << stats.num_skipped << " too short).";
+  return (stats.num_failed == 0 && stats.num_done > 0) ? 0 : 1;
+}
+
 }  // namespace lipkit

@@ -64,6 +64,10 @@ FeatureTableStats ComputeFeatureTable(FrameFeatureComputer *computer,
                                       const std::string &wav_rspecifier,
                                       const std::string &feats_wspecifier);
 
+/// Logs the one summary line of a feature program and returns its exit
+/// status: 0 if nothing failed and something was written, else 1.
+int FeatureTableExitStatus(const FeatureTableStats &stats);
+
 }  // namespace lipkit
 
 #endif  // LIPKIT_FEAT_COMPUTE_FEATURES_H_

@@ -30,13 +30,8 @@ int main(int argc, char *argv[]) {
       return 1;
     }
     FbankComputer fbank(fbank_opts);
-    FeatureTableStats stats =
-        ComputeFeatureTable(&fbank, table_opts, po.GetArg(1), po.GetArg(2));
-    LK_LOG << "Done " << stats.num_done << " out of "
-           << stats.num_done + stats.num_failed + stats.num_skipped
-           << " utterances (" << stats.num_failed << " failed, "
-           << stats.num_skipped << " too short).";
-    return (stats.num_failed == 0 && stats.num_done > 0) ? 0 : 1;
+    return FeatureTableExitStatus(ComputeFeatureTable(
+        &fbank, table_opts, po.GetArg(1), po.GetArg(2)));
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';
     return 1;

@@ -28,13 +28,8 @@ int main(int argc, char *argv[]) {
       return 1;
     }
     MfccComputer mfcc(mfcc_opts);
-    FeatureTableStats stats =
-        ComputeFeatureTable(&mfcc, table_opts, po.GetArg(1), po.GetArg(2));
-    LK_LOG << "Done " << stats.num_done << " out of "
-           << stats.num_done + stats.num_failed + stats.num_skipped
-           << " utterances (" << stats.num_failed << " failed, "
-           << stats.num_skipped << " too short).";
-    return (stats.num_failed == 0 && stats.num_done > 0) ? 0 : 1;
+    return FeatureTableExitStatus(ComputeFeatureTable(
+        &mfcc, table_opts, po.GetArg(1), po.GetArg(2)));
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';
     return 1;
