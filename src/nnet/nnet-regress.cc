@@ -924,20 +924,7 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
         st.best_model = "nnet.iter" + std::to_string(iter);
       }
       st.iter = iter;
-      if (iter > newbob.keep_lr_iters) {
-        const double rel_impr =
-            loss_prev > 0 ? (loss_prev - st.loss) / loss_prev : 0.0;
-        if (st.halving && rel_impr < newbob.end_halving_impr) {
-          if (iter > newbob.min_iters) {
-            st.done = true;
-            LK_LOG << "Relative improvement " << rel_impr << " < "
-                   << newbob.end_halving_impr << " while halving: finished";
-          }
-        } else {
-          if (rel_impr < newbob.start_halving_impr) st.halving = true;
-          if (st.halving) st.learn_rate *= newbob.halving_factor;
-        }
-      }
+      NewbobUpdate(newbob, iter, loss_prev, &st);
     }
     if (!dir.empty()) {
       if (std::string(status) != "rejected")

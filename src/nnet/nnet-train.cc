@@ -472,19 +472,7 @@ void TrainNewbob(
         st.best_model = "nnet.iter" + std::to_string(iter);
       }
       st.iter = iter;
-      if (iter > newbob.keep_lr_iters) {
-        const double rel_impr = (loss_prev - st.loss) / loss_prev;
-        if (st.halving && rel_impr < newbob.end_halving_impr) {
-          if (iter > newbob.min_iters) {
-            st.done = true;
-            LK_LOG << "Relative improvement " << rel_impr << " < "
-                   << newbob.end_halving_impr << " while halving: finished";
-          }
-        } else {
-          if (rel_impr < newbob.start_halving_impr) st.halving = true;
-          if (st.halving) st.learn_rate *= newbob.halving_factor;
-        }
-      }
+      NewbobUpdate(newbob, iter, loss_prev, &st);
     }
     if (!dir.empty()) {
       if (std::string(status) != "rejected")
@@ -498,6 +486,24 @@ void TrainNewbob(
     LK_LOG << "Training finished after " << st.iter
            << " epochs; best held-out loss " << st.loss << " ("
            << st.best_model << ")";
+}
+
+void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,
+                  NewbobState *st) {
+  if (iter <= newbob.keep_lr_iters) return;
+  // A zero previous loss (a perfect fit) counts as no improvement.
+  const double rel_impr =
+      loss_prev > 0 ? (loss_prev - st->loss) / loss_prev : 0.0;
+  if (st->halving && rel_impr < newbob.end_halving_impr) {
+    if (iter > newbob.min_iters) {
+      st->done = true;
+      LK_LOG << "Relative improvement " << rel_impr << " < "
+             << newbob.end_halving_impr << " while halving: finished";
+    }
+  } else {
+    if (rel_impr < newbob.start_halving_impr) st->halving = true;
+    if (st->halving) st->learn_rate *= newbob.halving_factor;
+  }
 }
 
 }  // namespace lipkit

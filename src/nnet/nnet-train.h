@@ -124,6 +124,14 @@ struct NewbobState {
   void Read(const std::string &filename);
 };
 
+/// The newbob learning-rate step after epoch `iter` has been judged (st->loss
+/// holds the accepted held-out loss, `loss_prev` the one before the epoch):
+/// starts halving once the relative improvement drops below
+/// start_halving_impr, and sets st->done when, while halving, it drops below
+/// end_halving_impr (after min_iters).  Shared by every newbob trainer.
+void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,
+                  NewbobState *st);
+
 /// Trains with the newbob schedule: after each epoch the model is kept if
 /// the held-out loss went down (else the epoch is rejected and the previous
 /// model restored); once the relative improvement falls below
