@@ -226,12 +226,15 @@ void MotionOptions::Register(OptionsItf *opts) {
                  "Typical amplitude of head rotation (degrees)");
   opts->Register("head-translation-mm", &head_translation_mm,
                  "Typical amplitude of head translation (mm)");
+  opts->Register("head-distance-mm", &head_distance_mm,
+                 "Distance of the head from the camera (the pose's translation "
+                 "is (0, 0, -distance) plus the motion), mm");
 }
 
 void MotionOptions::Validate() const {
   if (blink_rate < 0 || brow_rate < 0 || smile_rate < 0 ||
-      head_rotation_deg < 0 || head_translation_mm < 0)
-    LK_ERR << "Motion rates and amplitudes must be non-negative";
+      head_rotation_deg < 0 || head_translation_mm < 0 || head_distance_mm < 0)
+    LK_ERR << "Motion rates, amplitudes and the head distance must be non-negative";
 }
 
 namespace {
@@ -359,6 +362,7 @@ void AddSpeechIndependentMotion(const MotionOptions &opts,
       (*head_pose)(t, axis) = static_cast<float>(v);
     }
   }
+  head_pose->col(5).array() -= opts.head_distance_mm;
   *bsc = bsc->cwiseMax(0.0f).cwiseMin(1.0f);
 }
 

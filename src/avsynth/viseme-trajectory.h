@@ -102,6 +102,9 @@ struct MotionOptions {
   float smile_rate = 0.04f;        // smiles per second
   float head_rotation_deg = 2.5f;  // typical head rotation amplitude
   float head_translation_mm = 4.0f;
+  // Distance of the head from the camera along -z (the camera looks along
+  // -z), as bsc-synth-trajectory places it, so the poses render as they are.
+  float head_distance_mm = 600.0f;
   void Register(OptionsItf *opts);
   void Validate() const;
 };

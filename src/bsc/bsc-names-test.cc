@@ -93,5 +93,12 @@ TEST(BscNames, SplitNameList) {
   EXPECT_THROW(SplitNameList("a,,b"), Error);
 }
 
+TEST(BscNames, ColumnMapFindsEachTargetNameOrMinusOne) {
+  BscNames from({"jawOpen", "mouthClose", "mouthPucker"}, "from");
+  BscNames to({"eyeBlinkLeft", "mouthPucker", "jawOpen"}, "to");
+  EXPECT_EQ(ColumnMap(from, to), (std::vector<int32>{-1, 2, 0}));
+  EXPECT_EQ(ColumnMap(to, to), (std::vector<int32>{0, 1, 2}));
+}
+
 }  // namespace
 }  // namespace lipkit

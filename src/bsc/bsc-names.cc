@@ -136,4 +136,10 @@ std::vector<std::string> SplitNameList(const std::string &list) {
   return out;
 }
 
+std::vector<int32> ColumnMap(const BscNames &from, const BscNames &to) {
+  std::vector<int32> map(to.Dim());
+  for (int32 j = 0; j < to.Dim(); ++j) map[j] = from.Index(to.Name(j));
+  return map;
+}
+
 }  // namespace lipkit

@@ -62,6 +62,10 @@ class BscNames {
   std::string source_;
 };
 
+/// For each name of `to`, its column in `from`, or -1 when `from` lacks it
+/// (e.g. 32 predicted speech shapes into the 51 columns of a face model).
+std::vector<int32> ColumnMap(const BscNames &from, const BscNames &to);
+
 /// Splits "a,b,c" (spaces around commas allowed) into names; "" gives none.
 std::vector<std::string> SplitNameList(const std::string &list);
 

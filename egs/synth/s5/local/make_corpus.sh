@@ -6,6 +6,8 @@ set -euo pipefail
 seed=1
 num_speakers=20
 utts_per_speaker=10
+first_speaker=0
+first_sentence=0
 hours=0
 noise=false
 reverb=false
@@ -26,6 +28,9 @@ Options:
   --seed N               corpus seed (default $seed)
   --num-speakers N       voices, at most 108 (default $num_speakers)
   --utts-per-speaker N   (default $utts_per_speaker)
+  --first-speaker K      skip the seed's first K voices (default $first_speaker): a second
+                         corpus with the same seed then shares no voice with the first
+  --first-sentence S     skip the first S sentences (default $first_sentence)
   --hours H              if > 0, utterances per speaker for about H hours in all
                          (estimated at 3 s an utterance; the log gives the real total)
   --noise true           white noise at 10..30 dB SNR
@@ -53,7 +58,7 @@ mkdir -p "$plan" "$corpus/log" "$corpus/timings"
 # shellcheck disable=SC2086
 "$here/make_text.pl" --seed "$seed" $text_files > "$plan/sentences.txt"
 "$here/make_plan.pl" --seed "$seed" --num-speakers "$num_speakers" --utts-per-speaker "$utts_per_speaker" \
-  "$plan/sentences.txt" "$plan"
+  --first-speaker "$first_speaker" --first-sentence "$first_sentence" "$plan/sentences.txt" "$plan"
 awk '{ print $1 }' "$plan/speakers.txt" > "$plan/speaker_list"
 start="$(date +%s.%N)"
 # shellcheck disable=SC2086

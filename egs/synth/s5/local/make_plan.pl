@@ -3,19 +3,24 @@
 # Speakers are TTS voices (espeak-ng accents x variants, flite's voices), each
 # with its own rate and pitch; utterances vary them a little. Speakers are
 # split into train/dev/test by voice, so test voices are never trained on.
+# --first-speaker K skips the first K voices of the seed's order and
+# --first-sentence S the first S sentences, so a second corpus with the same
+# seed (the audio-visual one) has voices and sentences of its own.
 # Writes <plan-dir>/speakers.txt ("spk engine voice gender set rate pitch")
 # and <plan-dir>/utts.txt ("utt spk rate pitch snr-db word...").
 use strict;
 use warnings;
 use List::Util qw(shuffle);
-my %o = (seed => 1, 'num-speakers' => 20, 'utts-per-speaker' => 10);
-my $usage = "Usage: make_plan.pl [--seed N] [--num-speakers N] [--utts-per-speaker N] <sentences> <plan-dir>\n" .
+my %o = (seed => 1, 'num-speakers' => 20, 'utts-per-speaker' => 10, 'first-speaker' => 0,
+         'first-sentence' => 0);
+my $usage = "Usage: make_plan.pl [--seed N] [--num-speakers N] [--utts-per-speaker N] [--first-speaker K]\n" .
+  "                    [--first-sentence S] <sentences> <plan-dir>\n" .
   "e.g.: make_plan.pl --num-speakers 4 sentences.txt exp/plan\n";
 while (@ARGV && $ARGV[0] =~ m/^--([a-z-]+)=?(.*)$/) {
   my ($k, $v) = ($1, $2);
   shift @ARGV;
   $v = shift @ARGV if $v eq '';
-  if (!exists $o{$k} || !defined $v || $v !~ m/^\d+$/ || ($k ne 'seed' && $v < 1)) {
+  if (!exists $o{$k} || !defined $v || $v !~ m/^\d+$/ || ($k !~ m/^(seed|first-speaker|first-sentence)$/ && $v < 1)) {
     print STDERR "make_plan.pl: bad option --$k\n$usage"; exit 1;
   }
   $o{$k} = $v;
@@ -46,12 +51,17 @@ while (@espeak || @flite) {
   }
 }
 my $n = $o{'num-speakers'};
-if ($n > @voices) { printf STDERR "make_plan.pl: asked for %d speakers, only %d voices exist\n", $n, scalar @voices; exit 1; }
+if ($n + $o{'first-speaker'} > @voices) {
+  printf STDERR "make_plan.pl: asked for %d speakers after the first %d, only %d voices exist\n", $n,
+    $o{'first-speaker'}, scalar @voices;
+  exit 1;
+}
+splice(@voices, 0, $o{'first-speaker'});
 
 mkdir $dir unless -d $dir;
 open(my $sp, '>', "$dir/speakers.txt") or die "make_plan.pl: cannot write $dir/speakers.txt: $!\n";
 open(my $ut, '>', "$dir/utts.txt") or die "make_plan.pl: cannot write $dir/utts.txt: $!\n";
-my $k = 0;
+my $k = $o{'first-sentence'};
 for my $i (0 .. $n - 1) {
   my ($spk, $engine, $voice, $gender) = @{$voices[$i]};
   my $set = ($i % 10 == 1) ? 'test' : ($i % 10 == 2 && $n >= 3) ? 'dev' : 'train';

@@ -1,0 +1,113 @@
+// face/lip-metrics.h -- how well predicted blendshape coefficients move the
+// lips: errors measured on the mesh rather than on the coefficients.
+//
+// MAE over coefficients treats every shape alike, but a viewer sees the
+// lips.  These metrics evaluate both the reference and the predicted BSCs on
+// a face model and compare the resulting lip geometry:
+//  - lip vertex error: per frame the largest Euclidean distance between the
+//    reference and the predicted position over the lip vertices, averaged
+//    over frames (millimetres);
+//  - mouth opening: how far the inner upper lip midpoint lies above the
+//    inner lower lip midpoint (two landmarks; y is up in lipkit's models),
+//    0 when the lips touch or press into each other (a linear model lets
+//    mouthClose push them through), and its Pearson correlation between
+//    reference and prediction;
+//  - lip closure: a frame is "closed" when the opening is below a threshold;
+//    the share of closed frames at bilabial phones (p, b, m) and in pauses,
+//    where lips ought to be shut, for the prediction and the reference.
+//
+// Lip vertices are those of the neutral mesh inside the outer lip contour
+// (a ring of landmarks, seen along the camera axis) and not more than
+// --lip-depth-mm behind the contour, which leaves the mouth cavity and the
+// teeth out.  Landmark indices default to lipkit's generic model, which
+// numbers the mouth as the iBUG 68-point scheme does (outer contour 48..59,
+// inner upper lip 60..62, inner lower lip 63..65).
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_FACE_LIP_METRICS_H_
+#define LIPKIT_FACE_LIP_METRICS_H_
+
+#include <string>
+#include <vector>
+
+#include "base/types.h"
+#include "face/blendshape-model.h"
+#include "matrix/matrix-common.h"
+#include "util/options-itf.h"
+
+namespace lipkit {
+
+struct LipMetricsOptions {
+  std::string lip_landmarks = "48:59";   // landmark indices of the outer lip contour, in order
+  std::string opening_landmarks = "61,64";  // inner upper and inner lower lip midpoints
+  float lip_depth_mm = 8.0f;   // vertices further behind the contour are not lips
+  float closed_mm = 2.0f;      // an opening below this is a closed mouth (jawOpen 1 opens about 23 mm)
+  void Register(OptionsItf *opts);
+  void Validate() const;
+};
+
+/// Parses "a:b" (inclusive) or "a,b,c" into indices; throws on bad text.
+std::vector<int32> ParseIndexList(const std::string &spec, const std::string &what);
+
+/// The lip vertices of `model` as described above: neutral vertices inside
+/// the polygon of the contour landmarks (x-y plane) and within `depth_mm`
+/// behind the contour's backmost point.  Throws if a landmark index is out
+/// of range, the contour has fewer than 3 points, or no vertex is selected.
+std::vector<int32> SelectLipVertices(const BlendshapeModel &model,
+                                     const std::vector<int32> &contour_landmarks,
+                                     float depth_mm);
+
+/// Per-frame lip geometry of one utterance.
+struct LipFrames {
+  VectorF max_error;      // T: max over lip vertices of |v_ref - v_pred|, mm
+  VectorF opening_ref;    // T: mouth opening of the reference, mm
+  VectorF opening_pred;   // T: of the prediction
+};
+
+/// Evaluates the model at every frame of `ref` and `pred` (both T x
+/// model.NumShapes(), columns in the model's order) over `lip_vertices` and
+/// the two opening vertices (mesh vertex indices, not landmark indices).
+/// Throws on a size mismatch or a non-finite coefficient (naming the frame).
+void ComputeLipFrames(const BlendshapeModel &model,
+                      const std::vector<int32> &lip_vertices,
+                      int32 opening_upper_vertex, int32 opening_lower_vertex,
+                      const MatrixF &ref, const MatrixF &pred, LipFrames *out);
+
+/// A time interval in seconds.
+struct TimeInterval {
+  double start = 0.0, end = 0.0;
+};
+
+/// Frame classes for LipMetricsAccumulator::Add: frame t (the instant
+/// t / frame_rate) is 1 when it lies in the middle `core` fraction of a
+/// bilabial interval, else 2 when it lies in a pause interval at least
+/// `pause_margin` seconds from both its ends, else 0.
+std::vector<int32> ClassifyLipFrames(const std::vector<TimeInterval> &bilabials,
+                                     const std::vector<TimeInterval> &pauses,
+                                     int32 num_frames, double frame_rate,
+                                     double core, double pause_margin);
+
+/// Sums over utterances, and the summary figures.
+struct LipMetricsAccumulator {
+  double frames = 0, sum_max_error = 0;
+  // Pearson correlation of the openings, pooled over all frames.
+  double sum_r = 0, sum_p = 0, sum_rr = 0, sum_pp = 0, sum_rp = 0;
+  double bilabial_frames = 0, bilabial_closed_pred = 0, bilabial_closed_ref = 0;
+  double pause_frames = 0, pause_closed_pred = 0, pause_closed_ref = 0;
+
+  /// Adds one utterance's frames.  `frame_class` (empty, or one entry per
+  /// frame) marks frames as 0 other, 1 bilabial, 2 pause.
+  void Add(const LipFrames &f, const std::vector<int32> &frame_class,
+           float closed_mm);
+  double LipVertexError() const { return frames > 0 ? sum_max_error / frames : 0.0; }
+  /// NaN when either opening is constant or there are under 2 frames.
+  double OpeningCorrelation() const;
+  double BilabialClosurePred() const;
+  double BilabialClosureRef() const;
+  double PauseClosurePred() const;
+  double PauseClosureRef() const;
+};
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_FACE_LIP_METRICS_H_
