@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# local/animate.sh: lip animation for a voice track, as a pipe of lipkit
+# programs: compute-lmfb (60 fps, the video frames) | nnet-forward (the BSC
+# regressor) | bsc-postprocess (median, bias removal, scaling: the paper's
+# section 4.2), then the curves as Live Link Face CSV, JSON and glTF (.glb),
+# a plot, and an mp4 of the rendered face with the audio.
+set -euo pipefail
+face=""
+render=true
+width=320
+height=320
+postprocess_config=""
+fbank_config=""
+utt=""
+usage="Usage: local/animate.sh [options] <regressor-dir> <audio-file> <out-dir>
+<regressor-dir> holds final.nnet (nnet-regress output: filterbanks to BSCs)
+and target_names.txt (its output columns, e.g. conf/bsc_names_speech32.txt).
+<audio-file> is anything sox reads (wav, flac, ogg, raw with options...), any
+rate, mono or not: it is converted to 16 kHz mono first.  Writes to <out-dir>:
+  <utt>.raw.ark / <utt>.bsc.ark  network output / post-processed BSCs (Kaldi)
+  <utt>.csv    Live Link Face CSV (Unreal, Blender and Maya importers)
+  <utt>.json   names, frame rate and frames
+  <utt>.glb    glTF 2.0: the face with its blendshapes and the animation
+  <utt>.png    jawOpen, mouthClose, mouthPucker, mouthFunnel over time
+  <utt>.mp4    the rendered face (front and three-quarter) with the audio
+Options:
+  --face MODEL            face model for .glb and .mp4 (default models/generic/generic.mdl)
+  --utt ID                utterance id (default: the audio file's name without extension)
+  --render BOOL           make the .mp4 (default $render)
+  --width W --height H    size of each rendered view (default ${width}x${height})
+  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
+  --fbank-config F        compute-lmfb options (default: <regressor-dir>/fbank.conf)
+e.g.: local/animate.sh exp/regress_am /usr/share/sounds/asterisk/hello-world.wav exp/animate/hello"
+here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/../utils/parse_options.sh"
+if [ $# -ne 3 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
+dir="$1"; audio="$2"; out="$3"
+export LC_ALL=C
+root="$(cd "$here/../../../.." && pwd)"
+err() { echo "animate.sh: $*" >&2; exit 1; }
+[ -n "$face" ] || face="$root/models/generic/generic.mdl"
+[ -n "$postprocess_config" ] || postprocess_config="$root/conf/bsc_postprocess.conf"
+[ -n "$fbank_config" ] || fbank_config="$dir/fbank.conf"
+for f in "$dir/final.nnet" "$dir/target_names.txt" "$fbank_config" "$postprocess_config"; do
+  [ -s "$f" ] || err "$f is missing or empty"
+done
+[ -f "$audio" ] || err "audio file $audio not found"
+command -v sox > /dev/null || err "sox not found (Debian package sox)"
+for b in compute-lmfb nnet-forward bsc-postprocess bsc-export bsc-map-names; do
+  command -v "$b" > /dev/null || err "$b not on PATH (build lipkit with make, then . ./path.sh)"
+done
+if [ -z "$utt" ]; then utt="$(basename "$audio")"; utt="${utt%.*}"; fi
+[[ "$utt" =~ ^[^[:space:]]+$ ]] || err "the utterance id '$utt' must be one token (use --utt)"
+mkdir -p "$out/log"
+names="$dir/target_names.txt"
+names51="$root/conf/bsc_names_51.txt"
+wav="$out/$utt.16k.wav"
+sox "$audio" -r 16000 -c 1 -b 16 -e signed-integer "$wav" 2> "$out/log/sox.log" ||
+  err "sox could not read $audio (see $out/log/sox.log)"
+dur="$(soxi -D "$wav")"
+awk -v d="$dur" 'BEGIN { exit !(d > 0.1) }' || err "$audio is empty or shorter than 0.1 s (${dur} s)"
+
+echo "animate.sh: $audio ($dur s) -> $out/$utt.*; logs in $out/log" >&2
+echo "$utt $wav" > "$out/wav.scp"
+compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/compute-lmfb.log" |
+  nnet-forward "$dir/final.nnet" ark:- ark:"$out/$utt.raw.ark" 2> "$out/log/nnet-forward.log" ||
+  err "feature extraction or the network failed (see $out/log/compute-lmfb.log, nnet-forward.log)"
+bsc-postprocess --config="$postprocess_config" --names="$names" ark:"$out/$utt.raw.ark" \
+  ark:"$out/$utt.bsc.ark" 2> "$out/log/bsc-postprocess.log" ||
+  err "bsc-postprocess failed (see $out/log/bsc-postprocess.log)"
+frames="$(feat-to-len --print-args=false ark:"$out/$utt.bsc.ark" 2> /dev/null)"
+
+echo "$utt $dur" > "$out/utt2dur"
+bsc-export --format=livelink --names="$names" ark:"$out/$utt.bsc.ark" "$out" 2> "$out/log/export.log"
+bsc-export --format=json --names="$names" ark:"$out/$utt.bsc.ark" "$out" 2>> "$out/log/export.log"
+# The face model's columns: the predicted shapes, and the rest at rest (0).
+bsc-map-names --from-names="$names" --to-names="$names51" ark:"$out/$utt.bsc.ark" \
+  ark:"$out/$utt.bsc51.ark" 2>> "$out/log/export.log"
+if [ -f "$face" ]; then
+  bsc-export --format=gltf --model="$face" --names="$names51" --durations=ark,t:"$out/utt2dur" \
+    ark:"$out/$utt.bsc51.ark" "$out" 2>> "$out/log/export.log" ||
+    err "glTF export failed (see $out/log/export.log)"
+else
+  echo "animate.sh: no face model $face (bash models/make-generic-model.sh): no .glb or .mp4" >&2
+  render=false
+fi
+"$here/../utils/plot_bsc.sh" --names "$names" --title "$utt: post-processed BSCs" \
+  ark:"$out/$utt.bsc.ark" "$utt" "$out/$utt.png" 2> "$out/log/plot.log" ||
+  err "plotting failed (see $out/log/plot.log)"
+if $render; then
+  "$here/../utils/make_video.sh" --width "$width" --height "$height" "$face" ark:"$out/$utt.bsc51.ark" \
+    "$utt" "$wav" "$out/$utt.mp4" 2> "$out/log/video.log" || err "video failed (see $out/log/video.log)"
+fi
+echo "animate.sh: $frames frames at 60 fps; wrote $out/$utt.{csv,json,png$([ -f "$face" ] && echo ,glb)$($render && echo ,mp4)}" >&2

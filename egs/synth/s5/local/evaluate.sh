@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# local/evaluate.sh: scores BSC regressors on held-out subjects against the
+# ground truth of the synthetic world (never seen in training: the networks
+# learnt from fitted labels).  Per regressor, on raw and on post-processed
+# output:
+#   MAE over the 32 speech shapes (the paper's Table 2), also against the
+#   fitted labels; lip vertex error (mean over frames of the largest lip
+#   vertex error, mm); lip closure at bilabials (p, b, m) and in pauses;
+#   correlation of predicted and true mouth opening (bsc-eval-lips on the
+#   face model).  A constant predictor (the training labels' mean) is the
+#   floor every model must beat.  With two regressors, compute-mann-whitney
+#   says whether their per-utterance errors differ.
+set -euo pipefail
+face=""
+train_labels=""
+postprocess_config=""
+usage="Usage: local/evaluate.sh [options] <av-data-dir> <av-labels-dir> <out-dir> <regressor-dir>...
+<av-data-dir>: feats.scp (60 fps filterbanks) and phones.ctm of the test
+subjects; <av-labels-dir>: bsc_true.scp and bsc_fit.scp (local/make_av_corpus.sh);
+each <regressor-dir>: final.nnet and target_names.txt.
+Writes <out-dir>/<name>/ per regressor (predictions, tables, per-utterance
+errors) and <out-dir>/results.md and results.tsv (one row per system).
+Options:
+  --face MODEL            face model for the lip metrics (default models/generic/generic.mdl)
+  --train-labels RSPEC    training labels for the constant baseline (their mean; 51 columns)
+  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
+e.g.: local/evaluate.sh --train-labels scp:exp/av/train/bsc_fit.scp data/av/test_fb60 exp/av/test exp/eval exp/regress_am exp/regress_rand"
+here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/../utils/parse_options.sh"
+if [ $# -lt 4 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
+data="$1"; labels="$2"; out="$3"; shift 3
+export LC_ALL=C
+root="$(cd "$here/../../../.." && pwd)"
+err() { echo "evaluate.sh: $*" >&2; exit 1; }
+[ -n "$face" ] || face="$root/models/generic/generic.mdl"
+[ -n "$postprocess_config" ] || postprocess_config="$root/conf/bsc_postprocess.conf"
+n51="$root/conf/bsc_names_51.txt"
+s32="$root/conf/bsc_names_speech32.txt"
+for f in "$data/feats.scp" "$data/phones.ctm" "$labels/bsc_true.scp" "$labels/bsc_fit.scp" "$face"; do
+  [ -s "$f" ] || err "$f is missing or empty"
+done
+mkdir -p "$out/log"
+
+# Scores one prediction archive ($2, names $3) as system $1 into $out/$1.
+score() {
+  local name="$1" pred="$2" names="$3" d="$out/$1"
+  compute-bsc-error --length-tolerance=2 --ref-names="$n51" --pred-names="$names" --subset="$s32" \
+    --per-utt-wspecifier=ark,t:"$d/mae_utt.txt" scp:"$labels/bsc_true.scp" "$pred" \
+    > "$d/mae.txt" 2> "$d/log.mae"
+  compute-bsc-error --length-tolerance=2 --ref-names="$n51" --pred-names="$names" --subset="$s32" \
+    scp:"$labels/bsc_fit.scp" "$pred" > "$d/mae_vs_fit.txt" 2> "$d/log.mae_fit"
+  bsc-eval-lips --length-tolerance=2 --ref-names="$n51" --pred-names="$names" \
+    --per-utt-wspecifier=ark,t:"$d/lve_utt.txt" "$face" scp:"$labels/bsc_true.scp" "$pred" \
+    "$data/phones.ctm" > "$d/lips.txt" 2> "$d/log.lips"
+  local mae maef
+  mae="$(awk '$1 == "OVERALL" { print $2 }' "$d/mae.txt")"
+  maef="$(awk '$1 == "OVERALL" { print $2 }' "$d/mae_vs_fit.txt")"
+  awk -v n="$name" -v mae="$mae" -v maef="$maef" '
+    { v[$1] = $2 }
+    END { printf "%s\t%.4f\t%.4f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\n", n, mae, maef,
+            v["lip-vertex-error-mm"], v["mouth-opening-corr"], v["bilabial-closure-pred"],
+            v["bilabial-closure-ref"], v["pause-closure-pred"], v["pause-closure-ref"] }' \
+    "$d/lips.txt" >> "$out/results.tsv"
+}
+
+printf 'system\tmae_true\tmae_fit\tlip_vertex_mm\topening_corr\tbilabial_closed\tbilabial_closed_truth\tpause_closed\tpause_closed_truth\n' \
+  > "$out/results.tsv"
+systems=()
+if [ -n "$train_labels" ]; then
+  # The constant baseline: every frame the mean of the training labels.
+  d="$out/mean"; mkdir -p "$d"
+  bsc-map-names --from-names="$n51" --to-names="$s32" "$train_labels" ark,t:- 2> "$d/log.map" |
+    awk '/\[/ { next } { sub(/\]/, ""); for (i = 1; i <= NF; i++) s[i] += $i; n++; nc = NF }
+         END { for (i = 1; i <= nc; i++) printf "%s%.6f", (i > 1 ? " " : ""), s[i] / n; print "" }' \
+    > "$d/mean.txt"
+  [ -s "$d/mean.txt" ] || err "could not read --train-labels $train_labels (see $d/log.map)"
+  feat-to-len --print-args=false scp:"$data/feats.scp" ark,t:- 2> /dev/null |
+    awk 'NR == FNR { m = $0; next } { print $1, "["; for (t = 0; t < $2; t++) print " " m (t == $2 - 1 ? " ]" : "") }' \
+      "$d/mean.txt" - > "$d/pred.txt"
+  score mean ark:"$d/pred.txt" "$s32"
+fi
+for r in "$@"; do
+  name="$(basename "$r")"
+  for f in "$r/final.nnet" "$r/target_names.txt"; do [ -s "$f" ] || err "$f is missing"; done
+  d="$out/$name"; mkdir -p "$d"
+  echo "evaluate.sh: $name on $(wc -l < "$data/feats.scp") test utterances; logs in $d" >&2
+  nnet-forward "$r/final.nnet" scp:"$data/feats.scp" ark:"$d/raw.ark" 2> "$d/log.forward" ||
+    err "nnet-forward failed (see $d/log.forward)"
+  bsc-postprocess --config="$postprocess_config" --names="$r/target_names.txt" ark:"$d/raw.ark" \
+    ark:"$d/pp.ark" 2> "$d/log.postprocess" || err "bsc-postprocess failed (see $d/log.postprocess)"
+  score "$name" ark:"$d/raw.ark" "$r/target_names.txt"
+  mkdir -p "$out/$name+pp"
+  score "$name+pp" ark:"$d/pp.ark" "$r/target_names.txt"
+  systems+=("$name")
+done
+
+{
+  echo "| system | MAE vs truth | MAE vs fitted labels | lip vertex error (mm) | mouth-opening corr. | closed at p/b/m | closed in pauses |"
+  echo "|---|---|---|---|---|---|---|"
+  awk -F'\t' 'NR > 1 { printf "| %s | %s | %s | %s | %s | %s (truth %s) | %s (truth %s) |\n", $1, $2, $3, $4, $5, $6, $7, $8, $9 }' \
+    "$out/results.tsv"
+  echo
+  echo "MAE over the 32 speech shapes, against the ground truth of $(wc -l < "$data/feats.scp") test utterances;"
+  echo "'+pp' is after bsc-postprocess (median, bias removal, scale 1.5, pucker/funnel 2.5)."
+  if [ "${#systems[@]}" -ge 2 ]; then
+    a="${systems[0]}"; b="${systems[1]}"
+    for m in mae_utt lve_utt; do
+      p="$(compute-mann-whitney --column=2 "$out/$a/$m.txt" "$out/$b/$m.txt" 2> "$out/log/mw_$m.log" |
+        awk '$1 == "p-value" { print $2 }')"
+      u="$(compute-mann-whitney --column=2 "$out/$a/$m.txt" "$out/$b/$m.txt" 2> /dev/null |
+        awk '$1 == "U1/(n1*n2)" { print $2 }')"
+      echo "Mann-Whitney U on per-utterance ${m%_utt} (raw output), $a vs $b: U/(n1 n2) = $u, two-sided p = $p."
+    done
+  fi
+} > "$out/results.md"
+cat "$out/results.md"
