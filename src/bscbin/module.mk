@@ -1,3 +1,3 @@
 # bscbin: bsc-postprocess, compute-bsc-error, compute-mann-whitney,
-# bsc-export, bsc-import.
+# bsc-export (which reads face models for glTF), bsc-import.
 BIN_LIBS_bscbin := bsc
