@@ -117,7 +117,7 @@ GltfAnimation Anim(const MatrixF &bsc, const BscNames &names,
                    const BlendshapeModel &m, double duration = 0,
                    double start = 0) {
   GltfAnimation a;
-  MakeGltfAnimation("utt1", bsc, names, MapBscNamesToModel(names, m, "quad.mdl"),
+  MakeGltfAnimation(bsc, names, MapBscNamesToModel(names, m, "quad.mdl"),
                     m.NumShapes(), 60.0, start, duration, &a);
   return a;
 }
@@ -297,8 +297,10 @@ TEST(BscGltf, EndKeyOnlyWhenTheAudioOutlastsTheFrames) {
   EXPECT_EQ(Anim(bsc, BscNames(), m, 0.09).times.size(), 7u);  // within a frame
   EXPECT_EQ(Anim(bsc, BscNames(), m, 0.2).times.size(), 8u);
   std::string e = ErrorOf([&] { Anim(bsc, BscNames(), m, 0.05); });
-  EXPECT_NE(e.find("utt1"), std::string::npos) << e;
-  EXPECT_NE(e.find("duration"), std::string::npos) << e;
+  EXPECT_NE(e.find("7 frames at 60 fps run to 0.1 s, more than one frame past "
+                   "the audio's duration 0.05 s"),
+            std::string::npos)
+      << e;
 }
 
 TEST(BscGltf, BadInputErrorsSayWhatIsWrong) {
@@ -320,7 +322,6 @@ TEST(BscGltf, BadInputErrorsSayWhatIsWrong) {
   MatrixF nan = MatrixF::Zero(4, 2);
   nan(2, 1) = std::nanf("");
   e = ErrorOf([&] { Anim(nan, names, m); });
-  EXPECT_NE(e.find("key 'utt1'"), std::string::npos) << e;
   EXPECT_NE(e.find("at frame 2, column 1 (mouthClose)"), std::string::npos) << e;
   e = ErrorOf([&] { Anim(MatrixF(0, 2), names, m); });
   EXPECT_NE(e.find("no frames"), std::string::npos) << e;

@@ -121,33 +121,33 @@ std::vector<int32> MapBscNamesToModel(const BscNames &names,
   return map;
 }
 
-void MakeGltfAnimation(const std::string &key, const MatrixF &bsc,
+void MakeGltfAnimation(const MatrixF &bsc,
                        const BscNames &names,
                        const std::vector<int32> &column_to_shape,
                        int32 num_shapes, double frame_rate, double start_time,
                        double duration, GltfAnimation *anim) {
   LK_ASSERT(frame_rate > 0 && num_shapes > 0);
   const int64 num_frames = bsc.rows();
-  if (num_frames == 0) LK_ERR << "key '" << key << "': no frames";
+  if (num_frames == 0) LK_ERR << "no frames";
   if (bsc.cols() != static_cast<int64>(column_to_shape.size())) {
     if (names.Dim() == 0)
-      LK_ERR << "key '" << key << "': " << bsc.cols()
+      LK_ERR << bsc.cols()
              << " columns, but the model has " << column_to_shape.size()
              << " shapes (give --names to say which shapes the columns are)";
-    LK_ERR << "key '" << key << "': " << bsc.cols() << " columns, but "
+    LK_ERR << bsc.cols() << " columns, but "
            << names.Source() << " has " << names.Dim() << " names";
   }
   for (int64 t = 0; t < num_frames; ++t)
     for (int64 j = 0; j < bsc.cols(); ++j)
       if (!std::isfinite(bsc(t, j)))
-        LK_ERR << "key '" << key << "': non-finite value " << bsc(t, j)
+        LK_ERR << "non-finite value " << bsc(t, j)
                << " at frame " << t << ", column " << j << " ("
                << (names.Dim() ? names.Name(j) : std::string("shape ") +
                                                      std::to_string(j))
                << ")";
   const double last = (num_frames - 1) / frame_rate;
   if (duration > 0 && last > duration + 1.0 / frame_rate + 1e-9)
-    LK_ERR << "key '" << key << "': " << num_frames << " frames at "
+    LK_ERR << num_frames << " frames at "
            << frame_rate << " fps run to " << last
            << " s, more than one frame past the audio's duration "
            << duration << " s";
@@ -156,7 +156,7 @@ void MakeGltfAnimation(const std::string &key, const MatrixF &bsc,
   for (int64 t = 0; t < num_frames; ++t) {
     times.push_back(static_cast<float>(start_time + t / frame_rate));
     if (t > 0 && !(times[t] > times[t - 1]))
-      LK_ERR << "key '" << key << "': frame times " << times[t - 1] << " and "
+      LK_ERR << "frame times " << times[t - 1] << " and "
              << times[t] << " s are equal in single precision (glTF); "
              << "--start-time " << start_time << " is too large";
   }

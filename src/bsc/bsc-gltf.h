@@ -47,20 +47,22 @@ std::vector<int32> MapBscNamesToModel(const BscNames &names,
                                       const BlendshapeModel &model,
                                       const std::string &model_source);
 
-/// The keyframes of one utterance: frame t at start_time + t / frame_rate
-/// (seconds) with the weights of every model shape (shapes no column
-/// drives are 0).  With duration > 0 (the audio's length, from start_time)
-/// a last key at start_time + duration holds the last frame, unless the
-/// frames already reach it.  Throws, naming `key`, on an empty matrix, a
-/// column count other than column_to_shape.size(), a non-finite value
-/// (naming the frame and the column's name) or frames that run more than
-/// one frame past `duration`.
+/// The keyframes of one utterance: times in seconds, strictly increasing,
+/// and the weights of every model shape at each.
 struct GltfAnimation {
-  std::vector<float> times;  ///< seconds, strictly increasing
-  MatrixF weights;           ///< times.size() x num_shapes
+  std::vector<float> times;
+  MatrixF weights;  ///< times.size() x num_shapes
 };
-void MakeGltfAnimation(const std::string &key, const MatrixF &bsc,
-                       const BscNames &names,
+
+/// Frame t of `bsc` becomes the key at start_time + t / frame_rate; column
+/// j sets shape column_to_shape[j], shapes no column drives stay 0.  With
+/// duration > 0 (the audio's length in seconds from start_time) a last key
+/// at start_time + duration holds the last frame, unless the frames reach
+/// it already.  Throws (the caller names the key) on an empty matrix, a
+/// column count other than column_to_shape.size() (naming `names`' source),
+/// a non-finite value (naming the frame and the column's name) or frames
+/// that run more than one frame past `duration`.
+void MakeGltfAnimation(const MatrixF &bsc, const BscNames &names,
                        const std::vector<int32> &column_to_shape,
                        int32 num_shapes, double frame_rate, double start_time,
                        double duration, GltfAnimation *anim);
