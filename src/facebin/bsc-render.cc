@@ -2,6 +2,7 @@
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include <cstdio>
+#include <algorithm>
 #include <iostream>
 
 #include "base/log.h"
@@ -33,6 +34,10 @@ int main(int argc, char *argv[]) {
     po.Register("views", &views, "Comma-separated views: front, three-quarter, profile");
     po.Register("compare", &compare, "Second BSC rspecifier, rendered to the right");
     po.Register("pose-rspecifier", &poses, "Head poses (T x 6) to apply; default a still head");
+    int32 length_tolerance = 2;
+    po.Register("length-tolerance", &length_tolerance,
+                "Frame counts of the archives (and poses) may differ by this much; the "
+                "shortest is rendered");
     po.Read(argc, argv);
     if (po.NumArgs() != 3) {
       po.PrintUsage();
@@ -80,18 +85,29 @@ int main(int argc, char *argv[]) {
         }
         pose = &pose_reader.Value(key);
       }
+      // Archives from different pipelines (features vs video frames) may
+      // differ by a frame or two: the shortest is rendered.
       bool bad = false;
-      for (const MatrixF *m : sets)
-        bad = bad || m->cols() != model.NumShapes() || m->rows() != bsc.rows();
-      if (pose) bad = bad || pose->rows() != bsc.rows() || pose->cols() != 6;
-      if (bad) {
+      Eigen::Index num_frames = bsc.rows(), longest = bsc.rows();
+      for (const MatrixF *m : sets) {
+        bad = bad || m->cols() != model.NumShapes();
+        num_frames = std::min(num_frames, m->rows());
+        longest = std::max(longest, m->rows());
+      }
+      if (pose) {
+        bad = bad || pose->cols() != 6;
+        num_frames = std::min(num_frames, pose->rows());
+        longest = std::max(longest, pose->rows());
+      }
+      if (bad || longest - num_frames > length_tolerance) {
         LK_WARN << "utterance " << key << ": expected T x " << model.NumShapes()
-                << " BSCs (and T x 6 poses) with the same T";
+                << " BSCs (and T x 6 poses) with T equal within --length-tolerance="
+                << length_tolerance;
         ++num_fail;
         continue;
       }
       MakeDirectories(out + "/" + key);
-      for (int32 t = 0; t < bsc.rows(); t += every) {
+      for (int32 t = 0; t < num_frames; t += every) {
         RigidTransform head;
         if (pose) {
           double p6[6] = {(*pose)(t, 0), (*pose)(t, 1), (*pose)(t, 2), 0, 0, 0};
