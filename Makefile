@@ -4,13 +4,15 @@
 #   make -j2      build every library into build/ and every program into bin/
 #   make test     build and run all unit tests and golden tests
 #   make bench    run the benchmarks under tests/bench/
+#   make demo     deps, build, the face model, then egs/synth/s5/run.sh (quick:
+#                 speech to a face video on synthetic data, about 25 minutes)
 #   make clean    remove build/ and bin/
 #
 # The build is non-recursive: each src/<dir>/module.mk names its direct
 # library dependencies (the library graph, written down only there) and the
 # shared rules in src/rules.mk do the rest.
 
-.PHONY: all test unittest goldentest bench deps clean check-warnings
+.PHONY: all test unittest goldentest bench deps clean check-warnings demo
 .DEFAULT_GOAL := all
 
 include src/rules.mk
@@ -29,6 +31,11 @@ goldentest: all
 
 bench: all
 	@bash tests/bench/run_bench.sh
+
+demo: deps
+	$(MAKE) all
+	bash models/make-generic-model.sh
+	cd egs/synth/s5 && ./run.sh --size $(or $(SIZE),quick)
 
 clean:
 	rm -rf build bin

@@ -1,0 +1,1 @@
+../../../synth/s5/local/prepare_dict.sh
