@@ -106,10 +106,12 @@ TEST(VisemeTrajectory, MotionIsSeededPerUtteranceAndBounded) {
   EXPECT_LE(count, 20);
   EXPECT_GE(a.minCoeff(), 0.0f);
   EXPECT_LE(a.maxCoeff(), 1.0f);
-  // Head motion within a few degrees and millimetres, smooth.
+  // Head motion within a few degrees and millimetres of the rest pose, the
+  // head --head-distance-mm (600) in front of the camera.
   EXPECT_LT(pa.leftCols(3).cwiseAbs().maxCoeff(), 6.0 * M_PI / 180);
-  EXPECT_LT(pa.rightCols(3).cwiseAbs().maxCoeff(), 10.0);
-  EXPECT_GT(pa.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT(pa.middleCols(3, 2).cwiseAbs().maxCoeff(), 10.0);
+  EXPECT_LT((pa.col(5).array() + 600.0f).abs().maxCoeff(), 10.0);
+  EXPECT_GT(pa.leftCols(5).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(VisemeTrajectory, BadTableAndCtmAreErrors) {
