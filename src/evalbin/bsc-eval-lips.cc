@@ -65,7 +65,7 @@ int main(int argc, char *argv[]) {
     lip_opts.Register(&po);
     std::string names_file, ref_names_file, pred_names_file, per_utt_wspecifier;
     std::string bilabials = "P,B,M", pause_phones = "SIL,SPN";
-    double frame_rate = 60.0, core = 0.5, pause_margin = 0.1, max_fail_frac = 0.0;
+    double frame_rate = 60.0, core = 0.5, pause_margin = 0.05, max_fail_frac = 0.0;
     int32 length_tolerance = 2;
     bool ref_all_shapes = false;
     po.Register("names", &names_file, "Names file of both archives' columns (or --ref-names and --pred-names)");
