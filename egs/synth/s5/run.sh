@@ -67,14 +67,14 @@ case "$size" in
   quick)
     am_spk=24; am_utts=20; totgauss=1000; mono_iters=40
     nn_opts="--hidden-dim 512 --num-hidden 5 --bottleneck-dim 512 --conv-filters 64 --learn-rate 0.0005 --max-iters 10"
-    av_spk=12; av_utts=15; av_res="--width 320 --height 240"
-    reg_opts="--max-iters=20"; render="--width 240 --height 240"
+    av_spk=12; av_utts=25; av_res="--width 320 --height 240"
+    reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 240 --height 240"
     real_clips=3 ;;
   large)
     am_spk=100; am_utts=60; totgauss=2000; mono_iters=40
     nn_opts="--learn-rate 0.00025 --max-iters 15"
     av_spk=40; av_utts=40; av_res="--width 640 --height 480"
-    reg_opts="--max-iters=20"; render="--width 320 --height 320"
+    reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 320 --height 320"
     real_clips=8 ;;
   *) err "--size must be tiny, quick or large, got '$size'" ;;
 esac

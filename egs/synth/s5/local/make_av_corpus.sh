@@ -76,6 +76,7 @@ done
 mkdir -p "$out/log" "$out/subjects"
 out="$(cd "$out" && pwd)"
 generic="$(cd "$(dirname "$generic")" && pwd)/$(basename "$generic")"
+data="$(cd "$data" && pwd)"
 awk '{ print $1 }' "$data/spk2utt" > "$out/subject_list"
 num_subjects="$(wc -l < "$out/subject_list")"
 fx="$(awk -v w="$width" 'BEGIN { printf "%.2f", w * 525.0 / 640.0 }')"
