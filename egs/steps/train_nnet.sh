@@ -1,0 +1,331 @@
+#!/usr/bin/env bash
+# Cross-entropy training of a DNN acoustic model on GMM-HMM alignments
+# (Kaldi's steps/nnet/train.sh, frame level): log mel filterbank features
+# at 100 or 60 frames per second, pdf targets from the alignments (moved to
+# 60 fps with ali-resample), a held-out set of speakers split off the
+# training data, and newbob learning-rate halving on the held-out loss.
+# With --nj 1 nnet-train-frame runs every epoch itself; with --nj N > 1 each
+# epoch trains N copies of the model on N parts of the training data as
+# $cmd jobs and averages them with nnet-average, and the halving is decided
+# on the held-out loss of the average.
+# Writes <exp-dir>/final.nnet, pdf_counts (Kaldi text vector of pdf counts
+# in the training alignments, for nnet-forward --prior), curve.tsv, curve.png,
+# final.mdl and tree (copied from <ali-dir>), ali.gz (the alignments at the
+# training frame rate), the features under <exp-dir>/data, logs under
+# <exp-dir>/log/.
+set -euo pipefail
+
+# Begin configuration section.
+nj=1               # parallel jobs: feature extraction, and data-parallel training if > 1
+cmd=utils/run.pl
+stage=0
+# Features.
+feat_type=lmfb     # lmfb: computed here from wav.scp; raw: <data-dir>/feats.scp as it is
+frame_rate=100     # 100 (10 ms shift) or 60 (16.67 ms, exact; alignments resampled)
+lmfb_opts="--num-mel-bins=40 --window-type=hamming --dither=0"
+# Network: the paper's by default (conv 128 x 21x8, 5 x 1024 SELU, 512 bottleneck).
+proto=             # a prototype file; empty: written from the options below
+splice=10          # frames of context on each side
+conv_filters=128   # filters of the time-frequency convolution (0: none)
+conv_patch_bins=8  # mel bins a filter spans
+num_hidden=5       # fully connected SELU layers
+hidden_dim=1024
+bottleneck_dim=512 # linear bottleneck before the softmax (0: none)
+init_seed=777
+# Held-out data.
+cv_spk_percent=10  # percent of the speakers held out (at least one)
+cv_utt_percent=0   # if > 0: hold out this percent of the utterances instead
+# Training.
+# The gradient is summed over the minibatch, as in Kaldi's nnet1, but nnet1's
+# 0.008 makes SELU networks diverge here (measured on egs/synth: NaN at 0.001
+# with momentum 0.5; 0.0002 with momentum 0.5 the best of 5 settings tried).
+learn_rate=0.0002
+momentum=0.5
+minibatch_size=256
+randomizer_size=32768
+randomizer_seed=777
+max_iters=20
+min_iters=0
+keep_lr_iters=0
+start_halving_impr=0.01
+end_halving_impr=0.001
+halving_factor=0.5
+num_threads=1      # OpenBLAS threads per training job
+train_opts=        # other nnet-train-frame options
+# End configuration section.
+
+echo "$0 $*"
+. utils/parse_options.sh
+
+if [ $# -ne 4 ]; then
+  echo "Usage: steps/train_nnet.sh [options] <data-dir> <lang-dir> <ali-dir> <exp-dir>"
+  echo " e.g.: steps/train_nnet.sh --nj 2 --frame-rate 60 --hidden-dim 256 --num-hidden 2 \\"
+  echo "         data/train data/lang exp/mono_ali exp/dnn60"
+  echo "<ali-dir> holds ali.*.gz (transition-ids at 100 fps) and final.mdl, as written by"
+  echo "steps/align_si.sh; <data-dir> holds wav.scp (lmfb) or feats.scp (raw) and utt2spk."
+  echo "main options (for others, see top of script file)"
+  echo "  --nj <nj>                  # jobs; > 1: data-parallel training averaged each epoch"
+  echo "  --cmd <cmd>                # how to run jobs (utils/run.pl, utils/slurm.pl)"
+  echo "  --frame-rate <100|60>      # feature and target frame rate (default $frame_rate)"
+  echo "  --feat-type <lmfb|raw>     # features computed here, or <data-dir>/feats.scp"
+  echo "  --proto <file>             # network prototype (default: the options below)"
+  echo "  --hidden-dim <n> --num-hidden <n> --bottleneck-dim <n> --conv-filters <n>"
+  echo "  --cv-spk-percent <p>       # held-out speakers (default $cv_spk_percent%)"
+  echo "  --cv-utt-percent <p>       # held-out utterances instead of speakers"
+  echo "  --learn-rate <r> --momentum <m> --max-iters <n> --min-iters <n>"
+  echo "  --stage <stage>            # stage to start from"
+  exit 1
+fi
+
+data=$1
+lang=$2
+alidir=$3
+dir=$4
+
+err() { echo "$0: $*" >&2; exit 1; }
+for f in "$data/utt2spk" "$lang/phones.txt" "$alidir/final.mdl"; do
+  [ -f "$f" ] || err "no such file $f"
+done
+ls "$alidir"/ali.*.gz > /dev/null 2>&1 || err "no alignments $alidir/ali.*.gz"
+case "$frame_rate" in 100|60) ;; *) err "--frame-rate must be 100 or 60, got '$frame_rate'" ;; esac
+case "$feat_type" in
+  lmfb) [ -f "$data/wav.scp" ] || err "no such file $data/wav.scp (needed for --feat-type lmfb)" ;;
+  raw) [ -f "$data/feats.scp" ] || err "no such file $data/feats.scp (needed for --feat-type raw)" ;;
+  *) err "--feat-type must be lmfb or raw, got '$feat_type'" ;;
+esac
+[[ "$nj" =~ ^[1-9][0-9]*$ ]] || err "--nj must be a positive integer, got '$nj'"
+[ -z "$proto" ] || [ -f "$proto" ] || err "no such prototype $proto"
+
+mkdir -p "$dir/log"
+echo "$frame_rate" > "$dir/frame_rate"
+echo "$feat_type" > "$dir/feat_type"
+cp "$alidir/final.mdl" "$dir/final.mdl"
+[ -f "$alidir/tree" ] && cp "$alidir/tree" "$dir/tree"
+cp "$lang/phones.txt" "$dir/phones.txt"
+num_pdfs=$(gmm-info "$alidir/final.mdl" 2> /dev/null | awk '/^number of pdfs/ { print $4 }')
+[ -n "$num_pdfs" ] || err "cannot read the number of pdfs of $alidir/final.mdl (gmm-info)"
+
+# Stage 0: targets. The alignments are transition-ids at 100 fps; at 60 fps
+# each output frame takes the input frame holding its centre time.
+if [ "$stage" -le 0 ]; then
+  echo "$0: stage 0: alignments of $alidir to pdf targets at $frame_rate fps (log: $dir/log/targets.log)"
+  if [ "$frame_rate" = 100 ]; then
+    resample="copy-int-vector"
+  else
+    resample="ali-resample --input-frame-rate=100 --output-frame-rate=$frame_rate"
+  fi
+  # shellcheck disable=SC2086
+  $cmd "$dir/log/targets.log" \
+    $resample "ark:gunzip -c $alidir/ali.*.gz |" "ark:| gzip -c > $dir/ali.gz" '&&' \
+    ali-to-pdf "$alidir/final.mdl" "ark:gunzip -c $dir/ali.gz |" "ark,t:$dir/pdf.ark"
+  # Kaldi's pdf_counts: a text vector of the frames per pdf, for --prior.
+  awk -v n="$num_pdfs" '{ for (i = 2; i <= NF; i++) c[$i]++ }
+    END { printf "["; for (p = 0; p < n; p++) printf " %d", c[p] + 0; print " ]" }' \
+    "$dir/pdf.ark" > "$dir/pdf_counts"
+  echo "$0: $(wc -l < "$dir/pdf.ark") utterances aligned, $num_pdfs pdfs, counts in $dir/pdf_counts"
+fi
+
+# Stage 1: features, only for the utterances that have alignments.
+if [ "$stage" -le 1 ]; then
+  awk '{ print $1 }' "$dir/pdf.ark" > "$dir/aligned_utts"
+  rm -rf "$dir/data/all"
+  utils/subset_data_dir.sh --utt-list "$dir/aligned_utts" "$data" "$dir/data/all"
+  if [ "$feat_type" = lmfb ]; then
+    opts="$lmfb_opts"
+    [ "$frame_rate" = 60 ] && opts="$opts --frame-rate=60"
+    echo "$opts" > "$dir/lmfb_opts"
+    echo "$0: stage 1: compute-lmfb $opts on $data, $nj jobs (logs: $dir/log/lmfb.*.log)"
+    sdata="$dir/data/all/split${nj}utt"
+    rm -rf "$sdata"
+    utils/split_data.sh "$dir/data/all" "$nj"
+    mkdir -p "$dir/data/feats"
+    feats_abs=$(cd "$dir/data/feats" && pwd)
+    # shellcheck disable=SC2086
+    $cmd JOB=1:"$nj" "$dir/log/lmfb.JOB.log" \
+      compute-lmfb $opts "scp:$sdata/JOB/wav.scp" \
+        "ark,scp:$feats_abs/lmfb.JOB.ark,$feats_abs/lmfb.JOB.scp"
+    for n in $(seq "$nj"); do cat "$feats_abs/lmfb.$n.scp"; done | sort -k1,1 > "$dir/data/all/feats.scp"
+  else
+    echo "$0: stage 1: using the features of $data/feats.scp"
+  fi
+  # Held-out split: whole speakers spread evenly over the sorted list (or
+  # utterances with --cv-utt-percent), so no held-out speaker is trained on.
+  all="$dir/data/all"
+  rm -rf "$dir/data/tr" "$dir/data/cv"
+  if awk -v p="$cv_utt_percent" 'BEGIN { exit !(p > 0) }'; then
+    n=$(wc -l < "$all/utt2spk")
+    awk -v n="$n" -v p="$cv_utt_percent" 'BEGIN { m = int(n * p / 100 + 0.5); if (m < 1) m = 1
+        for (i = 0; i < m; i++) want[int((i + 0.5) * n / m) + 1] = 1 }
+      (NR in want) { print $1 }' "$all/utt2spk" > "$dir/cv_utts"
+    utils/subset_data_dir.sh --utt-list "$dir/cv_utts" "$all" "$dir/data/cv"
+    utils/filter_scp.pl --exclude "$dir/cv_utts" "$all/utt2spk" > "$dir/tr_utts"
+    utils/subset_data_dir.sh --utt-list "$dir/tr_utts" "$all" "$dir/data/tr"
+  else
+    n=$(wc -l < "$all/spk2utt")
+    [ "$n" -ge 2 ] || err "$all has $n speaker(s); a held-out speaker needs at least 2 (or use --cv-utt-percent)"
+    awk -v n="$n" -v p="$cv_spk_percent" 'BEGIN { m = int(n * p / 100 + 0.5); if (m < 1) m = 1
+        if (m >= n) m = n - 1; for (i = 0; i < m; i++) want[int((i + 0.5) * n / m) + 1] = 1 }
+      (NR in want) { print $1 }' "$all/spk2utt" > "$dir/cv_spk"
+    awk 'NR == FNR { cv[$1] = 1; next } !($1 in cv) { print $1 }' "$dir/cv_spk" "$all/spk2utt" > "$dir/tr_spk"
+    utils/subset_data_dir.sh --spk-list "$dir/cv_spk" "$all" "$dir/data/cv"
+    utils/subset_data_dir.sh --spk-list "$dir/tr_spk" "$all" "$dir/data/tr"
+  fi
+  echo "$0: training on $(wc -l < "$dir/data/tr/utt2spk") utterances, holding out $(wc -l < "$dir/data/cv/utt2spk") ($(wc -l < "$dir/data/cv/spk2utt") speakers)"
+fi
+
+# Stage 2: the initial network, with the global feature normalisation.
+if [ "$stage" -le 2 ]; then
+  feat_dim=$(feat-to-dim "scp:$dir/data/tr/feats.scp" - 2> /dev/null)
+  [ -n "$feat_dim" ] || err "cannot read the features of $dir/data/tr/feats.scp"
+  if [ -n "$proto" ]; then
+    cp "$proto" "$dir/nnet.proto"
+  else
+    {
+      echo "<NnetProto>"
+      echo "<GlobalNormalize> <InputDim> $feat_dim"
+      echo "<Splice> <LeftContext> $splice <RightContext> $splice"
+      if [ "$conv_filters" -gt 0 ]; then
+        echo "<TimeFreqConvolution> <NumFrames> $((2 * splice + 1)) <PatchBins> $conv_patch_bins <PatchStep> 1 <NumFilters> $conv_filters"
+        echo "<Selu>"
+      fi
+      for _ in $(seq "$num_hidden"); do
+        echo "<AffineTransform> <OutputDim> $hidden_dim"
+        echo "<Selu>"
+      done
+      [ "$bottleneck_dim" -gt 0 ] && echo "<LinearTransform> <OutputDim> $bottleneck_dim"
+      echo "<AffineTransform> <OutputDim> $num_pdfs"
+      echo "<Softmax>"
+      echo "</NnetProto>"
+    } > "$dir/nnet.proto"
+  fi
+  echo "$0: stage 2: nnet-init $dir/nnet.proto (log: $dir/log/nnet-init.log)"
+  $cmd "$dir/log/nnet-init.log" \
+    nnet-init --seed="$init_seed" "--norm-feats=scp:$dir/data/tr/feats.scp" \
+      "$dir/nnet.proto" "$dir/nnet.init"
+  nnet-info "$dir/nnet.init" > "$dir/log/nnet-info.init.log" 2>&1
+fi
+
+tr_feats="scp:$dir/data/tr/feats.scp"
+cv_feats="scp:$dir/data/cv/feats.scp"
+targets="ark:$dir/pdf.ark"
+common_opts="--momentum=$momentum --minibatch-size=$minibatch_size --randomizer-size=$randomizer_size --num-threads=$num_threads $train_opts"
+curve="$dir/curve.tsv"
+# nnet-compute-accuracy prints "frames N correct C accuracy A xent X".
+cv_stats() { awk '{ for (i = 1; i < NF; i++) { if ($i == "accuracy") a = $(i + 1); if ($i == "xent") x = $(i + 1) } }
+  END { if (a == "" || x == "") exit 1; print a, x }' "$1"; }
+curve_header="# epoch	train-loss	heldout-loss	heldout-acc%	learn-rate	train-acc%	status"
+
+# Stage 3: training.
+if [ "$stage" -le 3 ]; then
+  if [ "$nj" -eq 1 ]; then
+    echo "$0: stage 3: nnet-train-frame, newbob schedule, up to $max_iters epochs (log: $dir/log/train.log; checkpoints: $dir/train; rerunning resumes)"
+    # shellcheck disable=SC2086
+    $cmd "$dir/log/train.log" \
+      nnet-train-frame $common_opts --learn-rate="$learn_rate" \
+        --randomizer-seed="$randomizer_seed" --max-iters="$max_iters" --min-iters="$min_iters" \
+        --keep-lr-iters="$keep_lr_iters" --start-halving-impr="$start_halving_impr" \
+        --end-halving-impr="$end_halving_impr" --halving-factor="$halving_factor" \
+        "--cv-feats=$cv_feats" "--cv-targets=$targets" --checkpoint-dir="$dir/train" \
+        "$dir/nnet.init" "$tr_feats" "$targets" "$dir/final.nnet"
+    # nnet-train-frame's curve: epoch lr train-loss train-acc cv-loss cv-acc status fps.
+    { echo "$curve_header"
+      awk -F'\t' '!/^#/ { print $1 "\t" $3 "\t" $5 "\t" $6 "\t" $2 "\t" $4 "\t" $7 }' "$dir/train/curve.tsv"
+    } > "$curve"
+  else
+    echo "$0: stage 3: data-parallel training, $nj jobs per epoch averaged with nnet-average, up to $max_iters epochs (logs: $dir/log/train.<epoch>.JOB.log, $dir/log/average.<epoch>.log)"
+    sdata="$dir/data/tr/split${nj}utt"
+    [ -d "$sdata" ] || utils/split_data.sh "$dir/data/tr" "$nj"
+    tdir="$dir/train"
+    mkdir -p "$tdir"
+    state="$tdir/state"
+    if [ -f "$state" ]; then
+      # shellcheck disable=SC1090
+      . "$state"
+      echo "$0: resuming after epoch $iter from $tdir/$best, learning rate $lr"
+    else
+      nnet-compute-accuracy "$dir/nnet.init" "$cv_feats" "$targets" > "$tdir/cv.0" 2> "$dir/log/cv.0.log"
+      read -r acc0 loss <<< "$(cv_stats "$tdir/cv.0")"
+      iter=0; lr=$learn_rate; halving=0; done_training=0; best=nnet.init
+      cp "$dir/nnet.init" "$tdir/nnet.init"
+      { echo "$curve_header"; printf '0\t-\t%s\t%s\t%s\t-\tinitial\n' "$loss" "$acc0" "$lr"; } > "$curve"
+      printf 'iter=%s\nlr=%s\nhalving=%s\nloss=%s\nbest=%s\ndone_training=%s\n' \
+        "$iter" "$lr" "$halving" "$loss" "$best" "$done_training" > "$state"
+      echo "$0: epoch 0 (initial model): held-out loss $loss, frame accuracy $acc0%"
+    fi
+    while [ "$done_training" -eq 0 ] && [ "$iter" -lt "$max_iters" ]; do
+      it=$((iter + 1))
+      rm -f "$tdir"/nnet.iter"$it".*
+      # shellcheck disable=SC2086
+      $cmd JOB=1:"$nj" "$dir/log/train.$it.JOB.log" \
+        nnet-train-frame $common_opts --learn-rate="$lr" --max-iters=1 \
+          --randomizer-seed=$((randomizer_seed + 1000 * it)) \
+          "$tdir/$best" "scp:$sdata/JOB/feats.scp" "$targets" "$tdir/nnet.iter$it.JOB"
+      models=""
+      for n in $(seq "$nj"); do models="$models $tdir/nnet.iter$it.$n"; done
+      # The frames of each part weight its model.
+      weights=$(for n in $(seq "$nj"); do
+          sed -n 's/.*Epoch 1: training loss \([^,]*\), frame accuracy \([^%]*\)%, \([0-9]*\) frames.*/\3/p' \
+            "$dir/log/train.$it.$n.log"; done | paste -sd, -)
+      # shellcheck disable=SC2086
+      $cmd "$dir/log/average.$it.log" nnet-average --weights="$weights" $models "$tdir/nnet.iter$it"
+      rm -f $models
+      read -r tr_loss tr_acc <<< "$(for n in $(seq "$nj"); do
+          sed -n 's/.*Epoch 1: training loss \([^,]*\), frame accuracy \([^%]*\)%, \([0-9]*\) frames.*/\1 \2 \3/p' \
+            "$dir/log/train.$it.$n.log"; done |
+        awk '{ l += $1 * $3; a += $2 * $3; f += $3 } END { if (f > 0) printf "%.6g %.6g\n", l / f, a / f }')"
+      nnet-compute-accuracy "$tdir/nnet.iter$it" "$cv_feats" "$targets" > "$tdir/cv.$it" 2> "$dir/log/cv.$it.log"
+      read -r cv_acc cv_loss <<< "$(cv_stats "$tdir/cv.$it")"
+      lr_used=$lr
+      # Kaldi nnet1's newbob, as nnet-train-frame does it: keep the average if
+      # the held-out loss went down; halve once the relative improvement is
+      # below start-halving-impr, stop when it is below end-halving-impr.
+      read -r status loss best lr halving done_training <<< "$(awk -v it="$it" -v new="$cv_loss" \
+        -v loss="$loss" -v best="$best" -v lr="$lr" -v halving="$halving" -v keep="$keep_lr_iters" \
+        -v min="$min_iters" -v start="$start_halving_impr" -v end="$end_halving_impr" \
+        -v factor="$halving_factor" 'BEGIN {
+          prev = loss; status = "rejected"; done_ = 0
+          finite = (new + 0 == new + 0) && new + 0 < 1e30 && new !~ /nan|inf/
+          if (!finite) status = "diverged"
+          else if (new < loss || it <= keep || it <= min) { status = "accepted"; loss = new; best = "nnet.iter" it }
+          if (it > keep) {
+            rel = prev > 0 ? (prev - loss) / prev : 0
+            if (halving && rel < end) { if (it > min) done_ = 1 }
+            else { if (rel < start) halving = 1; if (halving) lr *= factor }
+          }
+          printf "%s %.10g %s %.10g %d %d\n", status, loss, best, lr, halving, done_ }')"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$it" "$tr_loss" "$cv_loss" "$cv_acc" "$lr_used" "$tr_acc" "$status" >> "$curve"
+      [ "$status" = accepted ] || rm -f "$tdir/nnet.iter$it"
+      iter=$it
+      printf 'iter=%s\nlr=%s\nhalving=%s\nloss=%s\nbest=%s\ndone_training=%s\n' \
+        "$iter" "$lr" "$halving" "$loss" "$best" "$done_training" > "$state"
+      echo "$0: epoch $it: training loss $tr_loss, held-out loss $cv_loss, frame accuracy $cv_acc%, $status; next learning rate $lr"
+    done
+    cp "$tdir/$best" "$dir/final.nnet"
+    echo "$0: best held-out loss $loss ($tdir/$best)"
+  fi
+fi
+
+# Stage 4: the training curve as a PNG.
+if [ "$stage" -le 4 ]; then
+  if command -v gnuplot > /dev/null; then
+    gnuplot > "$dir/log/plot.log" 2>&1 <<EOF || echo "$0: gnuplot failed, see $dir/log/plot.log" >&2
+set terminal pngcairo size 1000,420 font ",10"
+set output "$dir/curve.png"
+set datafile separator "\t"
+set datafile missing "-"
+set multiplot layout 1,2 title "$(basename "$dir"): $frame_rate fps, cross-entropy training"
+set xlabel "epoch"
+set grid
+set key top right
+set ylabel "cross-entropy per frame"
+plot "$curve" using 1:2 with linespoints title "train", "" using 1:3 with linespoints title "held-out"
+set key bottom right
+set ylabel "frame accuracy (%)"
+plot "$curve" using 1:6 with linespoints title "train", "" using 1:4 with linespoints title "held-out"
+unset multiplot
+EOF
+  else
+    echo "$0: gnuplot not found, no $dir/curve.png" >&2
+  fi
+fi
+echo "$0: done: $dir/final.nnet, curve in $curve"
