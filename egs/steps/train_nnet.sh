@@ -260,15 +260,14 @@ if [ "$stage" -le 3 ]; then
         nnet-train-frame $common_opts --learn-rate="$lr" --max-iters=1 \
           --randomizer-seed=$((randomizer_seed + 1000 * it)) \
           "$tdir/$best" "scp:$sdata/JOB/feats.scp" "$targets" "$tdir/nnet.iter$it.JOB"
-      models=""
-      for n in $(seq "$nj"); do models="$models $tdir/nnet.iter$it.$n"; done
+      models=()
+      for n in $(seq "$nj"); do models+=("$tdir/nnet.iter$it.$n"); done
       # The frames of each part weight its model.
       weights=$(for n in $(seq "$nj"); do
           sed -n 's/.*Epoch 1: training loss \([^,]*\), frame accuracy \([^%]*\)%, \([0-9]*\) frames.*/\3/p' \
             "$dir/log/train.$it.$n.log"; done | paste -sd, -)
-      # shellcheck disable=SC2086
-      $cmd "$dir/log/average.$it.log" nnet-average --weights="$weights" $models "$tdir/nnet.iter$it"
-      rm -f $models
+      $cmd "$dir/log/average.$it.log" nnet-average --weights="$weights" "${models[@]}" "$tdir/nnet.iter$it"
+      rm -f "${models[@]}"
       read -r tr_loss tr_acc <<< "$(for n in $(seq "$nj"); do
           sed -n 's/.*Epoch 1: training loss \([^,]*\), frame accuracy \([^%]*\)%, \([0-9]*\) frames.*/\1 \2 \3/p' \
             "$dir/log/train.$it.$n.log"; done |

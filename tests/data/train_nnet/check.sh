@@ -1,5 +1,6 @@
 # Sourced by the checks of the steps/train_nnet.sh tests: the outputs of
 # exp/dnn in $OUT/r exist and are sane. $epochs: the epochs the log reports.
+# shellcheck shell=bash disable=SC2154
 d="$OUT/r/exp/dnn"
 for f in final.nnet pdf_counts curve.tsv curve.png final.mdl ali.gz nnet.proto; do
   [ -s "$d/$f" ] || { echo "missing $d/$f"; exit 1; }

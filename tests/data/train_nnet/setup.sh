@@ -2,8 +2,9 @@
 # steps/ and utils/ linked, data/train (8 reference wavs of tests/data/wav as
 # 4 speakers of 2 utterances), data/lang and an alignment directory
 # exp/ali (the tests/data/gmm model 1.mdl and its alignments ali_1.ark).
+# shellcheck shell=bash
 root=$(cd "$DATA/../.." && pwd)
-mkdir -p "$OUT/r/data/train" "$OUT/r/exp/ali" && cd "$OUT/r"
+mkdir -p "$OUT/r/data/train" "$OUT/r/exp/ali" && cd "$OUT/r" || exit 1
 ln -s "$root/egs/steps" steps && ln -s "$root/utils" utils
 awk -v d="$DATA/wav" 'NR == FNR { use[$1] = 1; next } ($1 in use) { print $1, d "/" substr($2, 5) }' \
   "$DATA/gmm/text.int" "$DATA/wav/wav.scp" | sort > data/train/wav.scp
