@@ -32,7 +32,7 @@ dev_set=dev-clean
 av_dir=""
 smbr=false
 timecode_rate=60
-nn_opts="--learn-rate 0.00025 --max-iters 15"
+nn_opts="--max-iters 15"
 usage="Usage: ./run.sh [options] --corpus <LibriSpeech-dir> --av-dir <av-corpus-dir>
 Options:
   --corpus DIR           LibriSpeech root (holds SPEAKERS.TXT and the subsets)

@@ -60,19 +60,19 @@ err() { echo "run.sh: $*" >&2; exit 1; }
 case "$size" in
   tiny)
     am_spk=6; am_utts=4; totgauss=200; mono_iters=10
-    nn_opts="--hidden-dim 64 --num-hidden 2 --bottleneck-dim 32 --conv-filters 0 --max-iters 2"
+    nn_opts="--hidden-dim 64 --num-hidden 2 --bottleneck-dim 32 --conv-filters 0 --learn-rate 0.002 --momentum 0 --max-iters 2"
     av_spk=4; av_utts=3; av_res="--width 160 --height 120 --pers-frames 8"
     reg_opts="--max-iters=3 --min-iters=2"; render="--width 96 --height 96"
     real_clips=1 ;;
   quick)
     am_spk=24; am_utts=20; totgauss=1000; mono_iters=40
-    nn_opts="--hidden-dim 512 --num-hidden 5 --bottleneck-dim 512 --conv-filters 64 --learn-rate 0.0005 --max-iters 10"
+    nn_opts="--hidden-dim 512 --num-hidden 5 --bottleneck-dim 512 --conv-filters 64 --learn-rate 0.0005 --momentum 0 --max-iters 10"
     av_spk=12; av_utts=25; av_res="--width 320 --height 240"
     reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 240 --height 240"
     real_clips=3 ;;
   large)
     am_spk=100; am_utts=60; totgauss=2000; mono_iters=40
-    nn_opts="--learn-rate 0.00025 --max-iters 15"
+    nn_opts="--max-iters 15"
     av_spk=40; av_utts=40; av_res="--width 640 --height 480"
     reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 320 --height 320"
     real_clips=8 ;;
