@@ -218,6 +218,42 @@ void FrameShuffleBuffer::Take(int32 n, MatrixF *feats, FrameTargets *targets) {
 
 // ------------------------------------------------------------ RunXentEpoch
 
+bool CheckTrainingUtterance(const std::string &key, const MatrixF &feats,
+                            const Posterior &targets, int32 input_dim,
+                            int32 num_classes, int32 length_tolerance,
+                            int32 *frames) {
+  const int32 num_feats = feats.rows(), num_targets = targets.size();
+  if (feats.cols() != input_dim) {
+    LK_WARN << "Utterance " << key << ": features have dim " << feats.cols()
+            << ", the model expects " << input_dim;
+    return false;
+  }
+  if (!feats.allFinite()) {
+    LK_WARN << "Utterance " << key << ": features contain NaN or infinity";
+    return false;
+  }
+  if (targets.empty()) {
+    LK_WARN << "Utterance " << key << ": no targets";
+    return false;
+  }
+  if (std::abs(num_feats - num_targets) > length_tolerance) {
+    LK_WARN << "Utterance " << key << ": " << num_feats
+            << " feature frames but " << num_targets
+            << " target frames (--length-tolerance=" << length_tolerance << ")";
+    return false;
+  }
+  *frames = std::min(num_feats, num_targets);
+  for (int32 t = 0; t < *frames; t++)
+    for (const auto &p : targets[t])
+      if (p.first < 0 || p.first >= num_classes || !std::isfinite(p.second)) {
+        LK_WARN << "Utterance " << key << ": frame " << t << " has target "
+                << p.first << " (weight " << p.second << "), the model has "
+                << num_classes << " outputs";
+        return false;
+      }
+  return true;
+}
+
 EpochResult RunXentEpoch(FrameSource *source, bool train,
                          const NnetTrainOptions &opts, double learn_rate,
                          uint32 seed, int64 expected_frames,
@@ -265,43 +301,9 @@ EpochResult RunXentEpoch(FrameSource *source, bool train,
   };
 
   while (source->Next(&key, &feats, &targets)) {
-    const int32 num_feats = feats.rows(), num_targets = targets.size();
-    if (feats.cols() != nnet->InputDim()) {
-      LK_WARN << "Utterance " << key << ": features have dim " << feats.cols()
-              << ", the model expects " << nnet->InputDim();
-      res.num_failed++;
-      continue;
-    }
-    if (!feats.allFinite()) {
-      LK_WARN << "Utterance " << key << ": features contain NaN or infinity";
-      res.num_failed++;
-      continue;
-    }
-    if (targets.empty()) {
-      LK_WARN << "Utterance " << key << ": no targets";
-      res.num_failed++;
-      continue;
-    }
-    if (std::abs(num_feats - num_targets) > opts.length_tolerance) {
-      LK_WARN << "Utterance " << key << ": " << num_feats
-              << " feature frames but " << num_targets
-              << " target frames (--length-tolerance="
-              << opts.length_tolerance << ")";
-      res.num_failed++;
-      continue;
-    }
-    const int32 frames = std::min(num_feats, num_targets);
-    bool bad_target = false;
-    for (int32 t = 0; t < frames && !bad_target; t++)
-      for (const auto &p : targets[t])
-        if (p.first < 0 || p.first >= num_classes || !std::isfinite(p.second)) {
-          LK_WARN << "Utterance " << key << ": frame " << t << " has target "
-                  << p.first << " (weight " << p.second
-                  << "), the model has " << num_classes << " outputs";
-          bad_target = true;
-          break;
-        }
-    if (bad_target) {
+    int32 frames = 0;
+    if (!CheckTrainingUtterance(key, feats, targets, nnet->InputDim(),
+                                num_classes, opts.length_tolerance, &frames)) {
       res.num_failed++;
       continue;
     }

@@ -100,6 +100,16 @@ struct EpochResult {
   }
 };
 
+/// Checks one training utterance: features of dim `input_dim`, finite,
+/// targets present, lengths within `length_tolerance` frames, target ids in
+/// [0, num_classes) with finite weights.  If not, warns naming the key and
+/// the problem and returns false; else sets *frames to the usable length
+/// (the shorter of the two).
+bool CheckTrainingUtterance(const std::string &key, const MatrixF &feats,
+                            const Posterior &targets, int32 input_dim,
+                            int32 num_classes, int32 length_tolerance,
+                            int32 *frames);
+
 /// One pass over `source`: with `train`, shuffled minibatch SGD at
 /// `learn_rate` (shuffle seeded by `seed`); otherwise evaluation in order.
 /// The network must end in <Softmax> or <LogSoftmax>.  `expected_frames`

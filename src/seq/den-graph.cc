@@ -1,0 +1,177 @@
+// seq/den-graph.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include "seq/den-graph.h"
+
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <utility>
+
+#include "base/log.h"
+
+namespace lipkit {
+
+void DenGraph::SetArcs(const std::vector<int32> &src,
+                       const std::vector<int32> &dest,
+                       const std::vector<double> &prob) {
+  LK_ASSERT(src.size() == dest.size() && src.size() == prob.size());
+  const int32 n = NumNodes();
+  arc_begin.assign(n + 1, 0);
+  for (int32 s : src) {
+    LK_ASSERT(s >= 0 && s < n);
+    arc_begin[s + 1]++;
+  }
+  std::partial_sum(arc_begin.begin(), arc_begin.end(), arc_begin.begin());
+  std::vector<int32> fill(arc_begin.begin(), arc_begin.end() - 1);
+  arc_dest.resize(src.size());
+  arc_prob.resize(src.size());
+  for (size_t a = 0; a < src.size(); a++) {
+    const int32 pos = fill[src[a]]++;
+    arc_dest[pos] = dest[a];
+    arc_prob[pos] = prob[a];
+  }
+}
+
+void DenGraph::Check() const {
+  const int32 n = NumNodes();
+  if (static_cast<int32>(node_phone.size()) != n ||
+      static_cast<int32>(initial.size()) != n ||
+      static_cast<int32>(final_prob.size()) != n ||
+      static_cast<int32>(arc_begin.size()) != n + 1 ||
+      arc_begin[n] != NumArcs() || arc_prob.size() != arc_dest.size())
+    LK_ERR << "Denominator graph: inconsistent array sizes";
+  for (int32 i = 0; i < n; i++) {
+    if (node_pdf[i] < 0 || node_pdf[i] >= num_pdfs)
+      LK_ERR << "Denominator graph: node " << i << " has pdf " << node_pdf[i]
+             << ", outside [0, " << num_pdfs << ")";
+    if (!(initial[i] >= 0 && std::isfinite(initial[i]) &&
+          final_prob[i] >= 0 && std::isfinite(final_prob[i])))
+      LK_ERR << "Denominator graph: bad initial/final probability at node " << i;
+  }
+  for (int32 a = 0; a < NumArcs(); a++)
+    if (arc_dest[a] < 0 || arc_dest[a] >= n ||
+        !(arc_prob[a] >= 0 && std::isfinite(arc_prob[a])))
+      LK_ERR << "Denominator graph: bad arc " << a;
+}
+
+void DenGraphOptions::Register(OptionsItf *opts) {
+  opts->Register("transition-scale", &transition_scale,
+                 "Scale on the HMM transition log-probabilities in the "
+                 "denominator graph");
+}
+
+void DenGraphOptions::Validate() const {
+  if (!(transition_scale >= 0))
+    LK_ERR << "--transition-scale must be >= 0, got " << transition_scale;
+}
+
+namespace {
+
+// One phone's HMM as the graph needs it: the pdf of each emitting state,
+// the arcs between them and the exit probability of each.
+struct PhoneHmm {
+  std::vector<int32> pdf;
+  std::vector<std::pair<std::pair<int32, int32>, double>> arcs;
+  std::vector<double> exit;
+};
+
+PhoneHmm MakePhoneHmm(const TransitionModel &tm, int32 phone, double scale) {
+  const HmmTopology::TopologyEntry &entry = tm.GetTopo().TopologyForPhone(phone);
+  const int32 num_states = static_cast<int32>(entry.size()) - 1;  // emitting
+  PhoneHmm hmm;
+  hmm.pdf.assign(num_states, -1);
+  hmm.exit.assign(num_states, 0.0);
+  for (int32 ts = 1; ts <= tm.NumTransitionStates(); ts++) {
+    const TransitionModel::Tuple &tup = tm.TransitionStateToTuple(ts);
+    if (tup.phone != phone) continue;
+    if (hmm.pdf[tup.hmm_state] >= 0)
+      LK_ERR << "Phone " << phone << ", HMM state " << tup.hmm_state
+             << " has more than one pdf (a context-dependent model); the "
+             << "denominator graph supports context-independent models only";
+    hmm.pdf[tup.hmm_state] = tup.pdf;
+    for (int32 k = 0; k < tm.NumTransitionIndices(ts); k++) {
+      const int32 tid = tm.PairToTransitionId(ts, k);
+      const double p = std::exp(scale * tm.GetTransitionLogProb(tid));
+      const int32 dest = tm.TransitionIdToDestState(tid);
+      if (dest == num_states) hmm.exit[tup.hmm_state] += p;
+      else hmm.arcs.push_back({{tup.hmm_state, dest}, p});
+    }
+  }
+  for (int32 s = 0; s < num_states; s++)
+    if (hmm.pdf[s] < 0)
+      LK_ERR << "Phone " << phone << ", HMM state " << s
+             << " has no pdf in the transition model";
+  return hmm;
+}
+
+}  // namespace
+
+void BuildDenGraph(const TransitionModel &trans_model, const PhoneLm &lm,
+                   const DenGraphOptions &opts, DenGraph *graph) {
+  opts.Validate();
+  const std::vector<int32> &phones = lm.Phones();
+  std::map<int32, PhoneHmm> hmms;
+  for (int32 p : phones) {
+    if (!trans_model.GetTopo().IsPhone(p))
+      LK_ERR << "Phone " << p << " of the phone sequences has no HMM in the "
+             << "transition model";
+    hmms[p] = MakePhoneHmm(trans_model, p, opts.transition_scale);
+  }
+  *graph = DenGraph();
+  graph->num_pdfs = trans_model.NumPdfs();
+  // Copies are created as the n-gram states are reached from the start.
+  std::map<std::pair<int32, int32>, int32> copy_first;  // (phone, lm state)
+  std::vector<std::pair<int32, int32>> queue;
+  auto copy_of = [&](int32 phone, int32 lm_state) {
+    auto key = std::make_pair(phone, lm_state);
+    auto it = copy_first.find(key);
+    if (it != copy_first.end()) return it->second;
+    const int32 first = graph->NumNodes();
+    for (int32 pdf : hmms[phone].pdf) {
+      graph->node_pdf.push_back(pdf);
+      graph->node_phone.push_back(phone);
+    }
+    copy_first[key] = first;
+    queue.push_back(key);
+    return first;
+  };
+  std::vector<std::pair<int32, double>> start;
+  const int32 s0 = lm.StartState();
+  for (int32 q : phones)
+    start.push_back({copy_of(q, lm.NextState(s0, q)),
+                     std::exp(lm.LogProb(s0, q))});
+  std::vector<int32> src, dest;
+  std::vector<double> prob;
+  std::vector<std::pair<int32, double>> finals;
+  for (size_t k = 0; k < queue.size(); k++) {
+    const int32 phone = queue[k].first, h = queue[k].second;
+    const int32 first = copy_first[queue[k]];
+    const PhoneHmm &hmm = hmms[phone];
+    for (const auto &arc : hmm.arcs) {
+      src.push_back(first + arc.first.first);
+      dest.push_back(first + arc.first.second);
+      prob.push_back(arc.second);
+    }
+    for (int32 s = 0; s < static_cast<int32>(hmm.exit.size()); s++) {
+      if (hmm.exit[s] <= 0) continue;
+      for (int32 q : phones) {
+        const int32 entry = copy_of(q, lm.NextState(h, q));
+        src.push_back(first + s);
+        dest.push_back(entry);
+        prob.push_back(hmm.exit[s] * std::exp(lm.LogProb(h, q)));
+      }
+      finals.push_back(
+          {first + s, hmm.exit[s] * std::exp(lm.LogProb(h, PhoneLm::kEos))});
+    }
+  }
+  const int32 n = graph->NumNodes();
+  graph->initial.assign(n, 0.0);
+  graph->final_prob.assign(n, 0.0);
+  for (const auto &s : start) graph->initial[s.first] += s.second;
+  for (const auto &f : finals) graph->final_prob[f.first] += f.second;
+  graph->SetArcs(src, dest, prob);
+  graph->Check();
+}
+
+}  // namespace lipkit

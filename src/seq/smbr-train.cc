@@ -1,0 +1,368 @@
+// seq/smbr-train.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+// GCC 12 false positive inside its AVX-512 intrinsics (see nnet-component.cc).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "seq/smbr-train.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "base/log.h"
+#include "base/timer.h"
+#include "nnet/nnet-loss.h"
+#include "seq/smbr.h"
+#include "util/kaldi-io.h"
+#include "util/table-types.h"
+
+namespace lipkit {
+
+void SmbrTrainOptions::Register(OptionsItf *opts) {
+  opts->Register("acoustic-scale", &acoustic_scale,
+                 "Scale on the pseudo log-likelihoods in the sequence posteriors");
+  opts->Register("learn-rate", &learn_rate,
+                 "Learning rate (one step per utterance, gradient summed over "
+                 "its frames)");
+  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
+  opts->Register("l2-penalty", &l2_penalty, "L2 penalty per frame (weights)");
+  opts->Register("xent-regularize", &xent_regularize,
+                 "Weight of the frame cross-entropy added to the sMBR loss");
+  opts->Register("silence-phones", &silence_phones,
+                 "Colon-separated phone ids whose frames are left out of the "
+                 "accuracy, e.g. 1:2");
+  opts->Register("prior-scale", &prior_scale, "Scale of the log-prior");
+  opts->Register("prior-floor", &prior_floor,
+                 "Pdfs with a prior below this get a log-likelihood of -1e10");
+  opts->Register("num-iters", &num_iters, "Number of epochs");
+  opts->Register("length-tolerance", &length_tolerance,
+                 "Allowed difference in frames between features and targets");
+  opts->Register("max-fail-frac", &max_fail_frac,
+                 "Fraction of utterances allowed to fail in a pass");
+}
+
+void SmbrTrainOptions::Validate() const {
+  if (!(acoustic_scale > 0))
+    LK_ERR << "--acoustic-scale must be > 0, got " << acoustic_scale;
+  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
+  if (!(momentum >= 0 && momentum < 1))
+    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
+  if (!(l2_penalty >= 0)) LK_ERR << "--l2-penalty must be >= 0";
+  if (!(xent_regularize >= 0)) LK_ERR << "--xent-regularize must be >= 0";
+  if (!(prior_scale >= 0)) LK_ERR << "--prior-scale must be >= 0";
+  if (num_iters < 1) LK_ERR << "--num-iters must be >= 1";
+  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
+  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
+    LK_ERR << "--max-fail-frac must be in [0, 1]";
+}
+
+std::string SmbrTrainOptions::ToString() const {
+  std::ostringstream os;
+  os << "--acoustic-scale=" << acoustic_scale << " --learn-rate=" << learn_rate
+     << " --momentum=" << momentum << " --l2-penalty=" << l2_penalty
+     << " --xent-regularize=" << xent_regularize << " --silence-phones="
+     << silence_phones << " --prior-scale=" << prior_scale
+     << " --num-iters=" << num_iters << " --length-tolerance="
+     << length_tolerance << " --max-fail-frac=" << max_fail_frac;
+  return os.str();
+}
+
+void EstimatePhoneLmFromTable(const std::string &phones_rspecifier,
+                              const PhoneLmOptions &opts, PhoneLm *lm) {
+  std::vector<std::vector<int32>> seqs;
+  int64 num_phones = 0;
+  for (SequentialInt32VectorReader reader(phones_rspecifier); !reader.Done();
+       reader.Next()) {
+    seqs.push_back(reader.Value());
+    for (int32 p : seqs.back())
+      if (p <= 0)
+        LK_ERR << "Phone sequences " << phones_rspecifier << ", key "
+               << reader.Key() << ": phone id " << p << " (ids must be > 0)";
+    num_phones += seqs.back().size();
+  }
+  if (seqs.empty())
+    LK_ERR << "No phone sequences in " << phones_rspecifier;
+  lm->Estimate(seqs, opts);
+  LK_LOG << "Phone " << opts.order << "-gram from " << seqs.size()
+         << " sequences (" << num_phones << " phones, "
+         << lm->Phones().size() << " distinct): " << lm->NumStates()
+         << " states, training perplexity " << lm->Perplexity(seqs);
+}
+
+void CountPdfs(const std::string &ali_rspecifier, int32 num_pdfs,
+               VectorD *counts) {
+  counts->setZero(num_pdfs);
+  for (SequentialInt32VectorReader reader(ali_rspecifier); !reader.Done();
+       reader.Next())
+    for (int32 p : reader.Value()) {
+      if (p < 0 || p >= num_pdfs)
+        LK_ERR << "Pdf alignments " << ali_rspecifier << ", key "
+               << reader.Key() << ": pdf " << p << " outside [0, " << num_pdfs
+               << ")";
+      (*counts)(p) += 1.0;
+    }
+}
+
+void InitSmbrSetup(const TransitionModel &trans_model, const PhoneLm &lm,
+                   const DenGraphOptions &graph_opts, const VectorD &counts,
+                   const SmbrTrainOptions &opts, SmbrSetup *setup) {
+  opts.Validate();
+  BuildDenGraph(trans_model, lm, graph_opts, &setup->graph);
+  LK_LOG << "Denominator graph: " << setup->graph.NumNodes() << " states, "
+         << setup->graph.NumArcs() << " arcs over "
+         << setup->graph.num_pdfs << " pdfs";
+  std::set<int32> sil;
+  if (!opts.silence_phones.empty()) {
+    std::istringstream is(opts.silence_phones);
+    std::string tok;
+    while (std::getline(is, tok, ':')) {
+      char *end = nullptr;
+      const long p = std::strtol(tok.c_str(), &end, 10);
+      if (tok.empty() || *end != '\0' || !trans_model.GetTopo().IsPhone(p))
+        LK_ERR << "--silence-phones=" << opts.silence_phones << ": '" << tok
+               << "' is not a phone of the transition model";
+      sil.insert(p);
+    }
+  }
+  setup->silence_pdf.assign(trans_model.NumPdfs(), false);
+  for (int32 ts = 1; ts <= trans_model.NumTransitionStates(); ts++) {
+    const TransitionModel::Tuple &tup = trans_model.TransitionStateToTuple(ts);
+    if (sil.count(tup.phone)) setup->silence_pdf[tup.pdf] = true;
+  }
+  if (counts.size() != trans_model.NumPdfs())
+    LK_ERR << "Pdf counts have dim " << counts.size()
+           << ", the transition model has " << trans_model.NumPdfs() << " pdfs";
+  setup->prior.reset(new PdfPrior(counts, opts.prior_scale, opts.prior_floor));
+}
+
+SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
+                             const SmbrTrainOptions &opts,
+                             const SmbrSetup &setup, double learn_rate,
+                             int64 expected_frames, Nnet<BaseFloat> *nnet) {
+  Timer timer;
+  const int32 n = nnet->NumComponents();
+  if (n == 0) LK_ERR << "The network is empty";
+  const std::string last = nnet->GetComponent(n - 1).Type();
+  const bool log_output = (last == "<LogSoftmax>");
+  if (!log_output && last != "<Softmax>")
+    LK_ERR << "Sequence training needs a network ending in <Softmax> or "
+           << "<LogSoftmax>, this one ends in " << last;
+  const int32 num_pdfs = setup.graph.num_pdfs;
+  if (nnet->OutputDim() != num_pdfs)
+    LK_ERR << "The network has " << nnet->OutputDim()
+           << " outputs but the transition model has " << num_pdfs << " pdfs";
+  const int32 begin = nnet->FrameLocalBegin();
+  if (train && begin >= n)
+    LK_ERR << "The network has no frame-local components to train";
+  SgdOptions sgd;
+  sgd.learn_rate = learn_rate;
+  sgd.momentum = opts.momentum;
+  sgd.l2_penalty = opts.l2_penalty;
+  if (train) nnet->ResetMomentum();
+  ProgressLogger progress(train ? "training frames" : "held-out frames",
+                          expected_frames);
+  SmbrEpochResult res;
+  MatrixF feats, x, out, y, loglike, grad, diff, xent_diff;
+  FrameTargets ft;
+  Posterior targets;
+  std::vector<int32> ref;
+  std::string key;
+  while (source->Next(&key, &feats, &targets)) {
+    int32 frames = 0;
+    if (!CheckTrainingUtterance(key, feats, targets, nnet->InputDim(),
+                                num_pdfs, opts.length_tolerance, &frames)) {
+      res.num_failed++;
+      continue;
+    }
+    // The reference pdf of a frame is its heaviest target.
+    ft.ids.resize(frames, 1);
+    ft.weights.setOnes(frames, 1);
+    ref.assign(frames, -1);
+    for (int32 t = 0; t < frames; t++) {
+      int32 best = -1;
+      float best_w = -1.0f;
+      for (const auto &p : targets[t])
+        if (p.second > best_w) {
+          best_w = p.second;
+          best = p.first;
+        }
+      ft.ids(t, 0) = best;
+      ref[t] = best >= 0 && setup.silence_pdf[best] ? -1 : best;
+    }
+    nnet->Feedforward(feats, &x, 0, begin);
+    if (x.rows() > frames) x.conservativeResize(frames, Eigen::NoChange);
+    const MatrixF *output;
+    if (train) {
+      output = &nnet->Propagate(x, begin);
+    } else {
+      nnet->Feedforward(x, &out, begin);
+      output = &out;
+    }
+    if (log_output) loglike = *output;
+    else loglike = output->array().max(1e-20f).log().matrix();
+    setup.prior->SubtractOnLogPost(&loglike);
+    SmbrResult r;
+    Timer graph_timer;
+    const bool ok = ComputeSmbr(setup.graph, loglike, ref, opts.acoustic_scale,
+                                &r, train ? &grad : nullptr);
+    res.graph_seconds += graph_timer.Elapsed();
+    if (!ok) {
+      LK_WARN << "Utterance " << key << ": no path of " << frames
+              << " frames through the denominator graph (or non-finite "
+              << "network output)";
+      res.num_failed++;
+      continue;
+    }
+    XentStats xs;
+    ComputeXent(*output, log_output, ft, &xs,
+                train && opts.xent_regularize > 0 ? &xent_diff : nullptr);
+    res.xent.Add(xs);
+    res.objective += r.objective;
+    res.num_scored += r.num_scored;
+    res.num_done++;
+    LK_VLOG(1) << "Utterance " << key << ": " << frames
+               << " frames, sMBR objective " << r.objective << " ("
+               << r.Accuracy() << " per scored frame), frame accuracy "
+               << xs.Accuracy() << ", log-probability " << r.log_prob;
+    if (train) {
+      // Loss = -F: through log-softmax, d(-F)/dz = -(g - y * sum_k g_k).
+      if (log_output) y = output->array().exp().matrix();
+      else y = *output;
+      const VectorF gsum = grad.rowwise().sum();
+      diff = y.array().colwise() * gsum.array();
+      diff -= grad;
+      if (opts.xent_regularize > 0) diff += opts.xent_regularize * xent_diff;
+      nnet->Backprop(diff, n - 1, sgd);
+    }
+    progress.Update(res.xent.num_frames);
+  }
+  res.seconds = timer.Elapsed();
+  const int32 total = res.num_done + res.num_failed;
+  if (res.num_done == 0)
+    LK_ERR << "No usable utterances (" << res.num_failed << " failed)";
+  if (res.num_failed > opts.max_fail_frac * total)
+    LK_ERR << res.num_failed << " of " << total
+           << " utterances failed (--max-fail-frac=" << opts.max_fail_frac
+           << ")";
+  return res;
+}
+
+namespace {
+
+bool FileExists(const std::string &path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+void AppendLine(const std::string &path, const std::string &line) {
+  std::ofstream os(path, std::ios::app);
+  os << line << '\n';
+  if (!os) LK_ERR << "Cannot append to " << path;
+}
+
+std::string CurveLine(int32 iter, double lr, const SmbrEpochResult *tr,
+                      const SmbrEpochResult *cv) {
+  std::ostringstream os;
+  os << iter << '\t' << lr << '\t';
+  if (tr) os << 100 * tr->Accuracy() << '\t' << 100 * tr->xent.Accuracy();
+  else os << "-\t-";
+  os << '\t';
+  if (cv) os << 100 * cv->Accuracy() << '\t' << 100 * cv->xent.Accuracy();
+  else os << "-\t-";
+  os << '\t';
+  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
+  else os << '-';
+  return os.str();
+}
+
+void LogEpoch(const char *what, int32 iter, const SmbrEpochResult &r) {
+  LK_LOG << "Epoch " << iter << " " << what << ": sMBR objective "
+         << 100 * r.Accuracy() << "% (" << r.objective << " of "
+         << r.num_scored << " scored frames), frame accuracy "
+         << 100 * r.xent.Accuracy() << "%, cross-entropy " << r.xent.AvgLoss()
+         << ", " << r.xent.num_frames << " frames in " << r.seconds << " s ("
+         << static_cast<int64>(r.FramesPerSecond()) << " frames/s, "
+         << (r.seconds > 0 ? 100 * r.graph_seconds / r.seconds : 0.0)
+         << "% in the graph)";
+}
+
+}  // namespace
+
+void TrainSmbr(
+    const std::function<std::unique_ptr<FrameSource>()> &make_train,
+    const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
+    const SmbrTrainOptions &opts, const SmbrSetup &setup,
+    const std::string &dir, Nnet<BaseFloat> *nnet) {
+  opts.Validate();
+  const bool have_cv = static_cast<bool>(make_heldout);
+  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
+  // NewbobState's fields serve here too: loss is minus the held-out
+  // objective, best_model the last finished epoch's model.
+  NewbobState st;
+  bool resumed = false;
+  if (!dir.empty()) {
+    if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)
+      LK_ERR << "Cannot create directory " << dir << ": " << std::strerror(errno);
+    if (FileExists(state_file)) {
+      st.Read(state_file);
+      nnet->Read(dir + "/" + st.best_model);
+      resumed = true;
+      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
+             << st.best_model;
+    }
+  }
+  if (!resumed) {
+    st.learn_rate = opts.learn_rate;
+    SmbrEpochResult cv0;
+    if (have_cv) {
+      std::unique_ptr<FrameSource> cv = make_heldout();
+      cv0 = RunSmbrEpoch(cv.get(), false, opts, setup, 0.0, 0, nnet);
+      st.loss = -cv0.Accuracy();
+      LogEpoch("(initial model) held-out", 0, cv0);
+    }
+    if (!dir.empty()) {
+      st.best_model = "nnet.init";
+      nnet->Write(dir + "/" + st.best_model, true);
+      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-smbr%\ttrain-acc%\t"
+                              "heldout-smbr%\theldout-acc%\tframes/s\n";
+      AppendLine(curve, CurveLine(0, st.learn_rate, nullptr,
+                                  have_cv ? &cv0 : nullptr));
+      st.Write(state_file);
+    }
+  }
+  while (st.iter < opts.num_iters) {
+    const int32 iter = st.iter + 1;
+    std::unique_ptr<FrameSource> tr_src = make_train();
+    SmbrEpochResult tr = RunSmbrEpoch(tr_src.get(), true, opts, setup,
+                                      st.learn_rate, st.train_frames, nnet);
+    st.train_frames = tr.xent.num_frames;
+    LogEpoch("training", iter, tr);
+    SmbrEpochResult cv;
+    if (have_cv) {
+      std::unique_ptr<FrameSource> cv_src = make_heldout();
+      cv = RunSmbrEpoch(cv_src.get(), false, opts, setup, 0.0, 0, nnet);
+      LogEpoch("held-out", iter, cv);
+      st.loss = -cv.Accuracy();
+    }
+    st.iter = iter;
+    st.best_model = "nnet.iter" + std::to_string(iter);
+    if (!dir.empty()) {
+      nnet->Write(dir + "/" + st.best_model, true);
+      AppendLine(curve, CurveLine(iter, st.learn_rate, &tr,
+                                  have_cv ? &cv : nullptr));
+      st.Write(state_file);
+    }
+  }
+  LK_LOG << "Sequence training finished after " << st.iter << " epochs"
+         << (have_cv ? ", held-out sMBR objective " +
+                           std::to_string(-100 * st.loss) + "%"
+                     : std::string());
+}
+
+}  // namespace lipkit
