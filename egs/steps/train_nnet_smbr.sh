@@ -66,17 +66,27 @@ if [ "$stage" -le 0 ]; then
   for set in train cv; do
     src=$ali; [ "$set" = cv ] && src=$cv_ali
     eval "ali-to-pdf \"$mdl\" \"ark:gunzip -c $src/ali.*.gz |\" ark:- | \
-      $resample cat > \"$dir/pdf_$set.ark\"" 2> "$dir/log/pdf_$set.log"
+      $resample copy-int-vector ark:- ark,t:\"$dir/pdf_$set.ark\"" \
+      2> "$dir/log/pdf_$set.log"
   done
+  # Prior counts from the training targets, shared by every job.
+  num_pdfs=$(gmm-info "$mdl" | awk '/number of pdfs/ { print $4 }')
+  awk -v n="$num_pdfs" '{ for (i = 2; i <= NF; i++) c[$i]++ }
+    END { printf " ["; for (p = 0; p < n; p++) printf " %d", c[p]; print " ]" }' \
+    "$dir/pdf_train.ark" > "$dir/pdf_counts.vec"
   [ -f "$dir/nnet.iter0" ] || cp "$nnet_in" "$dir/nnet.iter0"
 fi
 
-sdata=$data/split${nj}utt
-if ! [ -d "$sdata" ] || [ "$data/feats.scp" -nt "$sdata" ]; then
-  utils/split_data.sh "$data" "$nj"
-fi
+# The jobs' parts of feats.scp, contiguous and of about equal size, kept
+# in $dir so that the data directory is only read.
+total=$(wc -l < "$data/feats.scp")
+[ "$total" -ge "$nj" ] || { echo "$0: fewer utterances than jobs" >&2; exit 1; }
+rm -f "$dir"/feats.*.scp
+awk -v n="$nj" -v t="$total" -v d="$dir" \
+  '{ print > (d "/feats." (int((NR - 1) * n / t) + 1) ".scp") }' "$data/feats.scp"
 opts="--acoustic-scale=$acwt --learn-rate=$learn_rate --lm-order=$lm_order \
-  --xent-regularize=$xent_regularize --silence-phones=$silence_phones $train_opts"
+  --xent-regularize=$xent_regularize --silence-phones=$silence_phones \
+  --class-frame-counts=$dir/pdf_counts.vec $train_opts"
 
 cv_pass() {  # <epoch>: held-out sMBR objective and frame accuracy
   local log=$dir/log/cv.$1.log
@@ -98,7 +108,7 @@ for x in $(seq "$num_iters"); do
     # shellcheck disable=SC2086
     $cmd JOB=1:"$nj" "$dir/log/train.$x.JOB.log" \
       nnet-train-smbr --num-iters=1 $opts "$mdl" ark:"$dir/phones.ark" \
-        "$dir/nnet.iter$((x - 1))" scp:"$sdata/JOB/feats.scp" \
+        "$dir/nnet.iter$((x - 1))" scp:"$dir/feats.JOB.scp" \
         ark:"$dir/pdf_train.ark" "$dir/nnet.iter$x.JOB"
     models=()
     for j in $(seq "$nj"); do models+=("$dir/nnet.iter$x.$j"); done

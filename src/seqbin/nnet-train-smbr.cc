@@ -30,8 +30,9 @@ int main(int argc, char *argv[]) {
         "Usage: " + name + " [options] <transition-model> <phones-rspecifier> "
         "<model-in> <feature-rspecifier> <pdf-ali-rspecifier> [<model-out>]\n"
         "e.g.: " + name + " --cv-feats=ark:feats_cv.ark "
-        "--cv-targets=ark:pdf_cv.ark --num-iters=2 --learn-rate=0.001 "
-        "trans.mdl ark:phones.ark tiny.nnet ark:feats.ark ark:pdf.ark -\n";
+        "--cv-targets=ark:ali_cv.ark --num-iters=2 --learn-rate=0.001 "
+        "../seq/trans.mdl ark:../seq/phones.txt tiny.nnet ark:feats.ark "
+        "ark:ali.ark /tmp/smbr.nnet\n";
     ParseOptions po(usage.c_str());
     SmbrTrainOptions opts;
     PhoneLmOptions lm_opts;

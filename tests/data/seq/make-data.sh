@@ -19,3 +19,6 @@ to_phones $n/ali.ark > $d/phones.txt
 awk 'NR == 2 { NF -= 10 } { print }' $n/ali_cv.ark > $d/ali_cv_short.ark
 # A pdf id out of range (3 of 3 pdfs) in the first held-out utterance.
 awk 'NR == 1 { $5 = 3 } { print }' $n/ali_cv.ark > $d/ali_cv_badpdf.ark
+# Pdf frame counts of the training alignments (the prior), a Kaldi text vector.
+awk '{ for (i = 2; i <= NF; i++) c[$i]++ } END { printf " [ %d %d %d ]\n", c[0], c[1], c[2] }' \
+  $n/ali.ark > $d/pdf_counts.vec
