@@ -141,6 +141,32 @@ void InitSmbrSetup(const TransitionModel &trans_model, const PhoneLm &lm,
   setup->prior.reset(new PdfPrior(counts, opts.prior_scale, opts.prior_floor));
 }
 
+bool ComputeSmbrFromOutput(const DenGraph &graph, const PdfPrior &prior,
+                           const MatrixF &output, bool log_output,
+                           const std::vector<int32> &ref,
+                           double acoustic_scale, SmbrResult *result,
+                           MatrixF *diff) {
+  MatrixF loglike;
+  if (log_output) loglike = output;
+  else loglike = output.array().max(1e-20f).log().matrix();
+  prior.SubtractOnLogPost(&loglike);
+  MatrixF grad;
+  if (!ComputeSmbr(graph, loglike, ref, acoustic_scale, result,
+                   diff ? &grad : nullptr))
+    return false;
+  if (diff) {
+    // Through log-softmax: d loglike_k / d z_j = delta_kj - y_j, so
+    // dF/dz = g - y sum_k g_k; the loss is -F.
+    MatrixF y;
+    if (log_output) y = output.array().exp().matrix();
+    else y = output;
+    const VectorF gsum = grad.rowwise().sum();
+    *diff = y.array().colwise() * gsum.array();
+    *diff -= grad;
+  }
+  return true;
+}
+
 SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
                              const SmbrTrainOptions &opts,
                              const SmbrSetup &setup, double learn_rate,
@@ -168,7 +194,7 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
   ProgressLogger progress(train ? "training frames" : "held-out frames",
                           expected_frames);
   SmbrEpochResult res;
-  MatrixF feats, x, out, y, loglike, grad, diff, xent_diff;
+  MatrixF feats, x, out, diff, xent_diff;
   FrameTargets ft;
   Posterior targets;
   std::vector<int32> ref;
@@ -204,13 +230,12 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
       nnet->Feedforward(x, &out, begin);
       output = &out;
     }
-    if (log_output) loglike = *output;
-    else loglike = output->array().max(1e-20f).log().matrix();
-    setup.prior->SubtractOnLogPost(&loglike);
     SmbrResult r;
     Timer graph_timer;
-    const bool ok = ComputeSmbr(setup.graph, loglike, ref, opts.acoustic_scale,
-                                &r, train ? &grad : nullptr);
+    const bool ok =
+        ComputeSmbrFromOutput(setup.graph, *setup.prior, *output, log_output,
+                              ref, opts.acoustic_scale, &r,
+                              train ? &diff : nullptr);
     res.graph_seconds += graph_timer.Elapsed();
     if (!ok) {
       LK_WARN << "Utterance " << key << ": no path of " << frames
@@ -231,12 +256,6 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
                << r.Accuracy() << " per scored frame), frame accuracy "
                << xs.Accuracy() << ", log-probability " << r.log_prob;
     if (train) {
-      // Loss = -F: through log-softmax, d(-F)/dz = -(g - y * sum_k g_k).
-      if (log_output) y = output->array().exp().matrix();
-      else y = *output;
-      const VectorF gsum = grad.rowwise().sum();
-      diff = y.array().colwise() * gsum.array();
-      diff -= grad;
       if (opts.xent_regularize > 0) diff += opts.xent_regularize * xent_diff;
       nnet->Backprop(diff, n - 1, sgd);
     }

@@ -21,6 +21,7 @@
 #include "nnet/nnet-train.h"
 #include "nnet/nnet-utils.h"
 #include "seq/den-graph.h"
+#include "seq/smbr.h"
 #include "util/options-itf.h"
 
 namespace lipkit {
@@ -71,6 +72,18 @@ void CountPdfs(const std::string &ali_rspecifier, int32 num_pdfs,
 void InitSmbrSetup(const TransitionModel &trans_model, const PhoneLm &lm,
                    const DenGraphOptions &graph_opts, const VectorD &counts,
                    const SmbrTrainOptions &opts, SmbrSetup *setup);
+
+/// The sMBR of one utterance from the network's output (posteriors, or
+/// log-posteriors if `log_output`; T x pdfs): pseudo log-likelihoods
+/// log y - prior, forward-backward over `graph`, and, if `diff` is non-null,
+/// the derivative of the loss -F with respect to the softmax input (the
+/// logits), -(g - y sum_k g_k) with g = dF/dloglike, ready for Backprop.
+/// Returns false as ComputeSmbr does.
+bool ComputeSmbrFromOutput(const DenGraph &graph, const PdfPrior &prior,
+                           const MatrixF &output, bool log_output,
+                           const std::vector<int32> &ref,
+                           double acoustic_scale, SmbrResult *result,
+                           MatrixF *diff);
 
 /// Outcome of one pass.
 struct SmbrEpochResult {
