@@ -107,6 +107,28 @@ PhoneHmm MakePhoneHmm(const TransitionModel &tm, int32 phone, double scale) {
 
 }  // namespace
 
+void PdfEquivalentPhoneMap(const TransitionModel &trans_model,
+                           std::vector<int32> *phone_map) {
+  const std::vector<int32> &phones = trans_model.GetPhones();
+  phone_map->assign(phones.empty() ? 1 : phones.back() + 1, 0);
+  // Key: the pdf per state, the arcs and which states can exit.  The
+  // probabilities are not compared: training re-estimates them per phone,
+  // so variants differ slightly, and the graph uses the representative's.
+  std::map<std::vector<int32>, int32> seen;
+  for (int32 p : phones) {
+    const PhoneHmm hmm = MakePhoneHmm(trans_model, p, 1.0);
+    std::vector<int32> key(hmm.pdf);
+    key.push_back(-1);
+    for (const auto &arc : hmm.arcs) {
+      key.push_back(arc.first.first);
+      key.push_back(arc.first.second);
+    }
+    key.push_back(-1);
+    for (double e : hmm.exit) key.push_back(e > 0);
+    (*phone_map)[p] = seen.emplace(key, p).first->second;
+  }
+}
+
 void BuildDenGraph(const TransitionModel &trans_model, const PhoneLm &lm,
                    const DenGraphOptions &opts, DenGraph *graph) {
   opts.Validate();

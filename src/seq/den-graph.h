@@ -54,6 +54,15 @@ struct DenGraphOptions {
   void Validate() const;
 };
 
+/// Maps every phone to the smallest phone id whose HMM has the same pdf per
+/// state and the same arcs (word-position variants of a phone in a
+/// monophone model, e.g. SIL_B and SIL_E): such phones give the same paths
+/// over pdfs, so the n-gram can treat them as one token and the graph stays
+/// small (the representative's transition probabilities are used).  (*phone_map)[p] for p up to the largest phone; 0 for ids
+/// that are not phones.
+void PdfEquivalentPhoneMap(const TransitionModel &trans_model,
+                           std::vector<int32> *phone_map);
+
 /// Builds the graph of `lm` with the HMMs of `trans_model`.  Each
 /// (phone, HMM state) must have a single pdf (context-independent models,
 /// as the monophone stage gives); throws otherwise or if a phone of the LM

@@ -199,6 +199,23 @@ TEST(DenGraph, OutgoingProbabilitiesSumToOne) {
               1e-12);
 }
 
+TEST(DenGraph, PhonesWithTheSameHmmAndPdfsMapToOne) {
+  // Phones 1..4 share one topology; 1 and 3 share pdfs, as do 2 and 4 except
+  // that 4's last state has a pdf of its own.
+  HmmTopology topo = MakeStandardTopology({1, 2, 3, 4}, {});
+  std::vector<TransitionModel::Tuple> tuples;
+  for (int32 s = 0; s < 3; s++) {
+    tuples.push_back({1, s, s});
+    tuples.push_back({3, s, s});
+    tuples.push_back({2, s, 3 + s});
+    tuples.push_back({4, s, s < 2 ? 3 + s : 6});
+  }
+  TransitionModel tm(topo, tuples);
+  std::vector<int32> map;
+  PdfEquivalentPhoneMap(tm, &map);
+  EXPECT_EQ(map, std::vector<int32>({0, 1, 2, 1, 4}));
+}
+
 TEST(Smbr, GradientEqualsFiniteDifferencesOnBuiltGraph) {
   TransitionModel tm;
   const DenGraph g = BuiltGraph(&tm);

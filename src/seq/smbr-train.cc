@@ -74,16 +74,22 @@ std::string SmbrTrainOptions::ToString() const {
 }
 
 void EstimatePhoneLmFromTable(const std::string &phones_rspecifier,
+                              const std::vector<int32> &phone_map,
                               const PhoneLmOptions &opts, PhoneLm *lm) {
   std::vector<std::vector<int32>> seqs;
   int64 num_phones = 0;
   for (SequentialInt32VectorReader reader(phones_rspecifier); !reader.Done();
        reader.Next()) {
     seqs.push_back(reader.Value());
-    for (int32 p : seqs.back())
-      if (p <= 0)
+    for (int32 &p : seqs.back()) {
+      if (p <= 0 || (!phone_map.empty() &&
+                     (p >= static_cast<int32>(phone_map.size()) ||
+                      phone_map[p] == 0)))
         LK_ERR << "Phone sequences " << phones_rspecifier << ", key "
-               << reader.Key() << ": phone id " << p << " (ids must be > 0)";
+               << reader.Key() << ": phone id " << p
+               << " is not a phone of the transition model";
+      if (!phone_map.empty()) p = phone_map[p];
+    }
     num_phones += seqs.back().size();
   }
   if (seqs.empty())

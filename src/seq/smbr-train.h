@@ -57,9 +57,12 @@ struct SmbrSetup {
   std::vector<bool> silence_pdf;
 };
 
-/// Reads phone sequences (int32 vectors, e.g. ali-to-phones output) and
-/// estimates the n-gram; logs its size and perplexity.
+/// Reads phone sequences (int32 vectors, e.g. ali-to-phones output),
+/// replaces each phone p by phone_map[p] if `phone_map` is non-empty
+/// (PdfEquivalentPhoneMap), and estimates the n-gram; logs its size and
+/// perplexity.  Throws on ids <= 0 or outside the map.
 void EstimatePhoneLmFromTable(const std::string &phones_rspecifier,
+                              const std::vector<int32> &phone_map,
                               const PhoneLmOptions &opts, PhoneLm *lm);
 
 /// Per-pdf frame counts of pdf alignments (int32 vectors), for the prior.

@@ -41,13 +41,16 @@ int main(int argc, char *argv[]) {
     lm_opts.Register(&po);
     graph_opts.Register(&po);
     std::string cv_feats, cv_targets, checkpoint_dir, counts_file;
-    bool binary = true, cross_validate = false;
+    bool binary = true, cross_validate = false, merge_phones = true;
     int32 num_threads = 1;
     po.Register("cv-feats", &cv_feats, "Held-out feature rspecifier");
     po.Register("cv-targets", &cv_targets, "Held-out pdf alignments");
     po.Register("class-frame-counts", &counts_file,
                 "Vector of pdf counts for the prior (default: counted from "
                 "<pdf-ali-rspecifier>)");
+    po.Register("merge-equivalent-phones", &merge_phones,
+                "Treat phones with the same HMM and pdfs (word-position "
+                "variants) as one token of the phone n-gram");
     po.Register("cross-validate", &cross_validate,
                 "Only evaluate <model-in> on the data (no <model-out>)");
     po.Register("checkpoint-dir", &checkpoint_dir,
@@ -72,7 +75,9 @@ int main(int argc, char *argv[]) {
     Nnet<BaseFloat> nnet;
     nnet.Read(po.GetArg(3));
     PhoneLm lm;
-    EstimatePhoneLmFromTable(po.GetArg(2), lm_opts, &lm);
+    std::vector<int32> phone_map;
+    if (merge_phones) PdfEquivalentPhoneMap(trans_model, &phone_map);
+    EstimatePhoneLmFromTable(po.GetArg(2), phone_map, lm_opts, &lm);
     VectorD counts;
     if (!counts_file.empty()) ReadVectorFile(counts_file, &counts);
     else CountPdfs(targets, trans_model.NumPdfs(), &counts);
