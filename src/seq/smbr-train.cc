@@ -20,6 +20,7 @@
 #include "nnet/nnet-loss.h"
 #include "seq/smbr.h"
 #include "util/kaldi-io.h"
+#include "util/kaldi-table.h"
 #include "util/table-types.h"
 
 namespace lipkit {
@@ -113,6 +114,24 @@ void CountPdfs(const std::string &ali_rspecifier, int32 num_pdfs,
                << ")";
       (*counts)(p) += 1.0;
     }
+}
+
+int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
+                              const std::string &ali_rspecifier) {
+  std::string scp;
+  RspecifierOptions ropts;
+  if (ClassifyRspecifier(feats_rspecifier, &scp, &ropts) !=
+      RspecifierType::kScript)
+    return 0;
+  std::vector<ScriptEntry> entries;
+  ReadScriptFile(scp, &entries);
+  std::set<std::string> keys;
+  for (const ScriptEntry &e : entries) keys.insert(e.key);
+  int64 frames = 0;
+  for (SequentialInt32VectorReader reader(ali_rspecifier); !reader.Done();
+       reader.Next())
+    if (keys.count(reader.Key())) frames += reader.Value().size();
+  return frames;
 }
 
 void InitSmbrSetup(const TransitionModel &trans_model, const PhoneLm &lm,
@@ -330,6 +349,7 @@ void TrainSmbr(
   // NewbobState's fields serve here too: loss is minus the held-out
   // objective, best_model the last finished epoch's model.
   NewbobState st;
+  st.train_frames = setup.train_frames;
   bool resumed = false;
   if (!dir.empty()) {
     if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)

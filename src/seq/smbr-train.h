@@ -55,7 +55,16 @@ struct SmbrSetup {
   std::unique_ptr<PdfPrior> prior;
   /// Per pdf: true if it belongs to a silence phone (excluded frames).
   std::vector<bool> silence_pdf;
+  /// Frames of one training pass if known (0: unknown), for the ETA of the
+  /// progress lines.
+  int64 train_frames = 0;
 };
+
+/// Frames of the targets of the utterances of a feature script
+/// (`feats_rspecifier` "scp:..."), read from the targets table without
+/// touching the features; 0 for an archive (unknown without reading it).
+int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
+                              const std::string &ali_rspecifier);
 
 /// Reads phone sequences (int32 vectors, e.g. ali-to-phones output),
 /// replaces each phone p by phone_map[p] if `phone_map` is non-empty

@@ -83,6 +83,8 @@ int main(int argc, char *argv[]) {
     else CountPdfs(targets, trans_model.NumPdfs(), &counts);
     SmbrSetup setup;
     InitSmbrSetup(trans_model, lm, graph_opts, counts, opts, &setup);
+    if (!cross_validate)
+      setup.train_frames = CountScriptTargetFrames(feats, targets);
     auto make_train = [&]() { return NewTableFrameSource(feats, targets, false); };
     if (cross_validate) {
       std::unique_ptr<FrameSource> src = make_train();
