@@ -3,6 +3,7 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "seq/den-graph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -59,11 +60,23 @@ void DenGraphOptions::Register(OptionsItf *opts) {
   opts->Register("transition-scale", &transition_scale,
                  "Scale on the HMM transition log-probabilities in the "
                  "denominator graph");
+  opts->Register("duration-scale", &duration_scale,
+                 "Scale on the expected stay in each HMM state, for frame "
+                 "rates other than the HMMs' (e.g. 0.6 for 60 fps features "
+                 "with 100 fps HMMs)");
+  opts->Register("skip-prob", &skip_prob,
+                 "Share of each transition between HMM states that skips the "
+                 "next state (phones shorter than their states, e.g. 0.3 at "
+                 "60 fps)");
 }
 
 void DenGraphOptions::Validate() const {
   if (!(transition_scale >= 0))
     LK_ERR << "--transition-scale must be >= 0, got " << transition_scale;
+  if (!(duration_scale > 0))
+    LK_ERR << "--duration-scale must be > 0, got " << duration_scale;
+  if (!(skip_prob >= 0 && skip_prob < 1))
+    LK_ERR << "--skip-prob must be in [0, 1), got " << skip_prob;
 }
 
 namespace {
@@ -76,12 +89,14 @@ struct PhoneHmm {
   std::vector<double> exit;
 };
 
-PhoneHmm MakePhoneHmm(const TransitionModel &tm, int32 phone, double scale) {
+PhoneHmm MakePhoneHmm(const TransitionModel &tm, int32 phone,
+                      const DenGraphOptions &opts) {
   const HmmTopology::TopologyEntry &entry = tm.GetTopo().TopologyForPhone(phone);
-  const int32 num_states = static_cast<int32>(entry.size()) - 1;  // emitting
+  const int32 n = static_cast<int32>(entry.size()) - 1;  // emitting states
   PhoneHmm hmm;
-  hmm.pdf.assign(num_states, -1);
-  hmm.exit.assign(num_states, 0.0);
+  hmm.pdf.assign(n, -1);
+  // m[i][j]: probability of i -> j, with j == n leaving the phone.
+  std::vector<std::vector<double>> m(n, std::vector<double>(n + 1, 0.0));
   for (int32 ts = 1; ts <= tm.NumTransitionStates(); ts++) {
     const TransitionModel::Tuple &tup = tm.TransitionStateToTuple(ts);
     if (tup.phone != phone) continue;
@@ -92,16 +107,48 @@ PhoneHmm MakePhoneHmm(const TransitionModel &tm, int32 phone, double scale) {
     hmm.pdf[tup.hmm_state] = tup.pdf;
     for (int32 k = 0; k < tm.NumTransitionIndices(ts); k++) {
       const int32 tid = tm.PairToTransitionId(ts, k);
-      const double p = std::exp(scale * tm.GetTransitionLogProb(tid));
-      const int32 dest = tm.TransitionIdToDestState(tid);
-      if (dest == num_states) hmm.exit[tup.hmm_state] += p;
-      else hmm.arcs.push_back({{tup.hmm_state, dest}, p});
+      m[tup.hmm_state][tm.TransitionIdToDestState(tid)] +=
+          std::exp(tm.GetTransitionLogProb(tid));
     }
   }
-  for (int32 s = 0; s < num_states; s++)
+  for (int32 s = 0; s < n; s++)
     if (hmm.pdf[s] < 0)
       LK_ERR << "Phone " << phone << ", HMM state " << s
              << " has no pdf in the transition model";
+  // Other frame rate: a state's expected stay 1 / (1 - loop) times
+  // duration_scale (at least one frame), the leaving arcs rescaled.
+  if (opts.duration_scale != 1.0) {
+    for (int32 i = 0; i < n; i++) {
+      const double loop = m[i][i];
+      if (!(loop > 0 && loop < 1)) continue;
+      const double leave = std::min(1.0, (1.0 - loop) / opts.duration_scale);
+      m[i][i] = 1.0 - leave;
+      for (int32 j = 0; j <= n; j++)
+        if (j != i) m[i][j] *= leave / (1.0 - loop);
+    }
+  }
+  // Skips: a share skip_prob of each arc i -> j (j != i, j a state) goes on
+  // to where j leads, as if j took no frame, so that a phone can be shorter
+  // than its number of states (at a lower frame rate).
+  if (opts.skip_prob > 0) {
+    const std::vector<std::vector<double>> m0 = m;
+    for (int32 i = 0; i < n; i++)
+      for (int32 j = 0; j < n; j++) {
+        if (j == i || m0[i][j] <= 0 || !(m0[j][j] < 1)) continue;
+        const double moved = opts.skip_prob * m0[i][j];
+        m[i][j] -= moved;
+        for (int32 k = 0; k <= n; k++)
+          if (k != j) m[i][k] += moved * m0[j][k] / (1.0 - m0[j][j]);
+      }
+  }
+  hmm.exit.assign(n, 0.0);
+  for (int32 i = 0; i < n; i++)
+    for (int32 j = 0; j <= n; j++) {
+      if (m[i][j] <= 0) continue;
+      const double p = std::pow(m[i][j], opts.transition_scale);
+      if (j == n) hmm.exit[i] = p;
+      else hmm.arcs.push_back({{i, j}, p});
+    }
   return hmm;
 }
 
@@ -116,7 +163,7 @@ void PdfEquivalentPhoneMap(const TransitionModel &trans_model,
   // so variants differ slightly, and the graph uses the representative's.
   std::map<std::vector<int32>, int32> seen;
   for (int32 p : phones) {
-    const PhoneHmm hmm = MakePhoneHmm(trans_model, p, 1.0);
+    const PhoneHmm hmm = MakePhoneHmm(trans_model, p, DenGraphOptions());
     std::vector<int32> key(hmm.pdf);
     key.push_back(-1);
     for (const auto &arc : hmm.arcs) {
@@ -138,7 +185,7 @@ void BuildDenGraph(const TransitionModel &trans_model, const PhoneLm &lm,
     if (!trans_model.GetTopo().IsPhone(p))
       LK_ERR << "Phone " << p << " of the phone sequences has no HMM in the "
              << "transition model";
-    hmms[p] = MakePhoneHmm(trans_model, p, opts.transition_scale);
+    hmms[p] = MakePhoneHmm(trans_model, p, opts);
   }
   *graph = DenGraph();
   graph->num_pdfs = trans_model.NumPdfs();

@@ -50,6 +50,11 @@ struct DenGraph {
 struct DenGraphOptions {
   /// Scale on the HMM transition log-probabilities (1: as estimated).
   double transition_scale = 1.0;
+  /// Scale on each state's expected duration 1 / (1 - self-loop), at least
+  /// one frame (for features at another frame rate than the HMMs').
+  double duration_scale = 1.0;
+  /// Share of each arc between states moved to skip the destination state.
+  double skip_prob = 0.0;
   void Register(OptionsItf *opts);
   void Validate() const;
 };

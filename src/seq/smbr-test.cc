@@ -162,7 +162,8 @@ TEST(Smbr, GradientEqualsFiniteDifferencesOnTinyGraph) {
 }
 
 // A graph built from a phone bigram and Kaldi's standard topology.
-DenGraph BuiltGraph(TransitionModel *tm_out, PhoneLm *lm_out = nullptr) {
+DenGraph BuiltGraph(TransitionModel *tm_out, PhoneLm *lm_out = nullptr,
+                    const DenGraphOptions &opts = DenGraphOptions()) {
   HmmTopology topo = MakeStandardTopology({1, 2, 3}, {4});
   std::vector<TransitionModel::Tuple> tuples;
   int32 pdf = 0;
@@ -170,20 +171,24 @@ DenGraph BuiltGraph(TransitionModel *tm_out, PhoneLm *lm_out = nullptr) {
     for (int32 s = 0; s < topo.NumPdfClasses(phone); s++)
       tuples.push_back({phone, s, pdf++});
   TransitionModel tm(topo, tuples);
-  PhoneLmOptions opts;
-  opts.order = 2;
+  PhoneLmOptions lm_opts;
+  lm_opts.order = 2;
   PhoneLm lm;
-  lm.Estimate({{4, 1, 2, 4}, {4, 3, 1, 4}, {4, 2, 2, 3, 4}}, opts);
+  lm.Estimate({{4, 1, 2, 4}, {4, 3, 1, 4}, {4, 2, 2, 3, 4}}, lm_opts);
   DenGraph g;
-  BuildDenGraph(tm, lm, DenGraphOptions(), &g);
+  BuildDenGraph(tm, lm, opts, &g);
   if (tm_out) *tm_out = tm;
   if (lm_out) *lm_out = lm;
   return g;
 }
 
 TEST(DenGraph, OutgoingProbabilitiesSumToOne) {
+  for (double skip : {0.0, 0.3}) {
+  DenGraphOptions opts;
+  opts.skip_prob = skip;
+  opts.duration_scale = skip > 0 ? 0.6 : 1.0;
   PhoneLm lm;
-  const DenGraph g = BuiltGraph(nullptr, &lm);
+  const DenGraph g = BuiltGraph(nullptr, &lm, opts);
   // 4 phones x 1 bigram state each (the state after p is (p)).
   EXPECT_EQ(g.NumNodes(), 3 * 3 + 5);
   double init = 0.0;
@@ -197,6 +202,32 @@ TEST(DenGraph, OutgoingProbabilitiesSumToOne) {
   // The rest is the n-gram's mass for an empty utterance.
   EXPECT_NEAR(init + std::exp(lm.LogProb(lm.StartState(), PhoneLm::kEos)), 1.0,
               1e-12);
+  }
+}
+
+TEST(DenGraph, SkipsAndDurationScaleShortenPhones) {
+  // Phone 1 (3 states) takes 3 frames at least; with skips it can take 2,
+  // and a shorter expected stay makes the self-loops less likely.
+  DenGraphOptions opts;
+  const DenGraph plain = BuiltGraph(nullptr, nullptr, opts);
+  opts.skip_prob = 0.3;
+  opts.duration_scale = 0.6;
+  const DenGraph fast = BuiltGraph(nullptr, nullptr, opts);
+  auto prob = [](const DenGraph &g, int32 i, int32 j) {
+    double p = 0.0;
+    for (int32 k = g.arc_begin[i]; k < g.arc_begin[i + 1]; k++)
+      if (g.arc_dest[k] == j) p += g.arc_prob[k];
+    return p;
+  };
+  // The copy of phone 1 is the first reached from <s> with pdfs 0, 1, 2.
+  int32 first = -1;
+  for (int32 i = 0; i < plain.NumNodes() && first < 0; i++)
+    if (plain.node_pdf[i] == 0) first = i;
+  ASSERT_GE(first, 0);
+  EXPECT_NEAR(prob(plain, first, first), 0.75, 1e-6);
+  EXPECT_NEAR(prob(fast, first, first), 1.0 - 0.25 / 0.6, 1e-6);
+  EXPECT_EQ(prob(plain, first, first + 2), 0.0);
+  EXPECT_NEAR(prob(fast, first, first + 2), 0.3 * 0.25 / 0.6, 1e-6);
 }
 
 TEST(DenGraph, PhonesWithTheSameHmmAndPdfsMapToOne) {
