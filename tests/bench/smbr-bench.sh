@@ -72,7 +72,7 @@ PROTO
 
 echo "smbr-bench: $frames frames (300 per utterance), 122 pdfs, phone $order-gram, one thread, median of $runs runs"
 : > "$work/xent.fps"; : > "$work/smbr.fps"; : > "$work/graph.pct"
-for r in $(seq "$runs"); do
+for _ in $(seq "$runs"); do
   "$bin/nnet-train-frame" --num-threads=1 --max-iters=1 --minibatch-size=256 \
     "$work/am.nnet" "ark:$feats" "ark:$pdf" "$work/xent.nnet" 2> "$work/xent.log"
   sed -n 's/.*Epoch 1: training loss .* (\([0-9]*\) frames\/s).*/\1/p' "$work/xent.log" >> "$work/xent.fps"
