@@ -104,7 +104,7 @@ printf '0\t%s\t%s\t-\n' "$obj" "$acc" >> "$dir/curve.tsv"
 for x in $(seq "$num_iters"); do
   if ! [ -f "$dir/nnet.iter$x" ]; then
     echo "$0: epoch $x of $num_iters, $nj jobs (logs: $dir/log/train.$x.JOB.log)"
-    rm -f "$dir"/nnet.iter"$x".*
+    rm -f "$dir"/nnet.iter"$x".* "$dir/log/cv.$x.log"  # a retrained epoch is re-scored
     # shellcheck disable=SC2086
     $cmd JOB=1:"$nj" "$dir/log/train.$x.JOB.log" \
       nnet-train-smbr --num-iters=1 --learn-rate="$learn_rate" $opts "${common[@]}" \
