@@ -20,7 +20,7 @@ set -euo pipefail
 nj=2
 cmd=utils/run.pl
 num_iters=4
-learn_rate=0.00001   # per utterance (cross-entropy: 0.008 per 256 frames)
+learn_rate=0.00001   # per utterance (cross-entropy: 0.0002 per 256 frames)
 acwt=0.1
 lm_order=3
 xent_regularize=0

@@ -91,7 +91,7 @@ fi
 am=exp/dnn
 if run_stage 4 && $smbr; then
   step 4 "sMBR" exp/dnn_smbr/log
-  steps/train_nnet_smbr.sh --nj "$nj" --cmd "$cmd" data/train data/lang exp/dnn exp/dnn_smbr
+  steps/train_nnet_smbr.sh --nj "$nj" --cmd "$cmd" exp/dnn exp/mono_ali exp/dnn_smbr
 fi
 if $smbr && [ -s exp/dnn_smbr/final.nnet ]; then am=exp/dnn_smbr; fi
 
