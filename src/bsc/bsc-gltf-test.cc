@@ -333,6 +333,13 @@ TEST(BscGltf, BadInputErrorsSayWhatIsWrong) {
   EXPECT_NE(e.find("no blendshapes"), std::string::npos) << e;
 }
 
+TEST(BscGltf, NamesThatAreNotUtf8AreReplacedNotFatal) {
+  BlendshapeModel m = QuadModel();
+  Glb g = Split(GltfFaceWriter(m, GltfExportOptions())
+                    .MakeGlb("utt\xff\"1", Anim(MatrixF::Zero(1, 3), BscNames(), m)));
+  EXPECT_EQ(g.j["animations"][0]["name"], "utt\xef\xbf\xbd\"1");
+}
+
 TEST(BscGltf, WithoutNormalsOrColours) {
   BlendshapeModel m = QuadModel(false);
   GltfExportOptions opts;

@@ -371,7 +371,10 @@ std::string GltfFaceWriter::MakeGlb(const std::string &name,
   gltf["bufferViews"] = buffer_views;
   gltf["buffers"] = ordered_json::array({{{"byteLength", bin.size()}}});
 
-  std::string json = gltf.dump();
+  // Kaldi keys are bytes; one that is not UTF-8 gets U+FFFD rather than
+  // failing the export (JSON must be UTF-8).
+  std::string json =
+      gltf.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
   PadTo4(' ', &json);
   LK_ASSERT(bin.size() % 4 == 0);
   std::string glb;
