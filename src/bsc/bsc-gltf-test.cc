@@ -63,34 +63,58 @@ Glb Split(const std::string &raw) {
   return g;
 }
 
-// The values of accessor `a` as doubles (floats and unsigned indices).
+double Component(const Glb &g, int type, size_t at) {
+  if (type == 5126) {
+    float f;
+    uint32 u = U32(g.bin, at);
+    std::memcpy(&f, &u, 4);
+    return f;
+  }
+  if (type == 5123)
+    return static_cast<unsigned char>(g.bin[at]) |
+           (static_cast<unsigned char>(g.bin[at + 1]) << 8);
+  if (type == 5125) return U32(g.bin, at);
+  ADD_FAILURE() << "component type " << type;
+  return 0;
+}
+
+// The values of accessor `a` as doubles (floats and unsigned indices),
+// dense, sparse over zeros, or zeros alone (no bufferView).
 std::vector<double> Read(const Glb &g, int a) {
   const json &acc = g.j["accessors"][a];
-  const json &view = g.j["bufferViews"][acc["bufferView"].get<int>()];
-  const size_t start = view["byteOffset"].get<size_t>() + acc.value("byteOffset", 0);
   const int type = acc["componentType"].get<int>();
   const std::string t = acc["type"].get<std::string>();
   const size_t comps = t == "VEC3" ? 3 : t == "SCALAR" ? 1 : 0;
   EXPECT_GT(comps, 0u) << t;
   const size_t n = acc["count"].get<size_t>() * comps;
   const size_t size = type == 5123 ? 2 : 4;
-  EXPECT_LE(n * size, view["byteLength"].get<size_t>());
-  EXPECT_LE(start + n * size, g.bin.size());
-  std::vector<double> out(n);
-  for (size_t i = 0; i < n; ++i) {
-    const char *p = g.bin.data() + start + i * size;
-    if (type == 5126) {
-      float f;
-      uint32 u = U32(g.bin, start + i * 4);
-      std::memcpy(&f, &u, 4);
-      out[i] = f;
-    } else if (type == 5123) {
-      out[i] = static_cast<unsigned char>(p[0]) |
-               (static_cast<unsigned char>(p[1]) << 8);
-    } else if (type == 5125) {
-      out[i] = U32(g.bin, start + i * 4);
-    } else {
-      ADD_FAILURE() << "component type " << type;
+  std::vector<double> out(n, 0.0);
+  if (acc.contains("bufferView")) {
+    const json &view = g.j["bufferViews"][acc["bufferView"].get<int>()];
+    const size_t start = view["byteOffset"].get<size_t>() + acc.value("byteOffset", 0);
+    EXPECT_LE(n * size, view["byteLength"].get<size_t>());
+    EXPECT_LE(start + n * size, g.bin.size());
+    for (size_t i = 0; i < n; ++i) out[i] = Component(g, type, start + i * size);
+  }
+  if (acc.contains("sparse")) {
+    const json &sp = acc["sparse"];
+    const size_t k = sp["count"].get<size_t>();
+    const json &iv = g.j["bufferViews"][sp["indices"]["bufferView"].get<int>()];
+    const json &vv = g.j["bufferViews"][sp["values"]["bufferView"].get<int>()];
+    EXPECT_FALSE(iv.contains("target"));
+    EXPECT_FALSE(vv.contains("target"));
+    const int itype = sp["indices"]["componentType"].get<int>();
+    const size_t isize = itype == 5123 ? 2 : 4;
+    EXPECT_EQ(iv["byteLength"].get<size_t>(), k * isize);
+    EXPECT_EQ(vv["byteLength"].get<size_t>(), k * comps * size);
+    double last = -1;
+    for (size_t i = 0; i < k; ++i) {
+      const double v = Component(g, itype, iv["byteOffset"].get<size_t>() + i * isize);
+      EXPECT_GT(v, last) << "sparse indices must increase";
+      last = v;
+      for (size_t c = 0; c < comps; ++c)
+        out[static_cast<size_t>(v) * comps + c] =
+            Component(g, type, vv["byteOffset"].get<size_t>() + (i * comps + c) * size);
     }
   }
   return out;
@@ -338,6 +362,38 @@ TEST(BscGltf, NamesThatAreNotUtf8AreReplacedNotFatal) {
   Glb g = Split(GltfFaceWriter(m, GltfExportOptions())
                     .MakeGlb("utt\xff\"1", Anim(MatrixF::Zero(1, 3), BscNames(), m)));
   EXPECT_EQ(g.j["animations"][0]["name"], "utt\xef\xbf\xbd\"1");
+}
+
+TEST(BscGltf, SparseTargetsHoldTheSameDeltas) {
+  BlendshapeModel m = QuadModel();
+  GltfExportOptions sparse_opts;
+  sparse_opts.sparse_targets = true;
+  GltfAnimation anim = Anim(MatrixF::Zero(2, 3), BscNames(), m);
+  Glb dense = Split(GltfFaceWriter(m, GltfExportOptions()).MakeGlb("u", anim));
+  Glb sparse = Split(GltfFaceWriter(m, sparse_opts).MakeGlb("u", anim));
+  EXPECT_LT(sparse.raw.size(), dense.raw.size());
+  const json &pd = dense.j["meshes"][0]["primitives"][0];
+  const json &ps = sparse.j["meshes"][0]["primitives"][0];
+  // jawOpen moves one vertex, mouthClose one, eyeBlinkLeft none; jawOpen's
+  // normals change at all four quad vertices, mouthClose's at none.
+  const int moved_pos[3] = {1, 1, 0}, moved_nrm[3] = {4, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    for (const char *attr : {"POSITION", "NORMAL"}) {
+      const int a = ps["targets"][k][attr];
+      const json &acc = sparse.j["accessors"][a];
+      EXPECT_FALSE(acc.contains("bufferView"));
+      const int moved = std::string(attr) == "POSITION" ? moved_pos[k] : moved_nrm[k];
+      if (moved == 0) {
+        EXPECT_FALSE(acc.contains("sparse")) << attr << " " << k;
+      } else {
+        ASSERT_TRUE(acc.contains("sparse")) << attr << " " << k;
+        EXPECT_EQ(acc["sparse"]["count"], moved) << attr << " " << k;
+      }
+      EXPECT_EQ(Read(sparse, a), Read(dense, pd["targets"][k][attr])) << attr << " " << k;
+    }
+    ExpectBoundsEqualData(sparse, ps["targets"][k]["POSITION"]);
+  }
+  for (const json &v : sparse.j["bufferViews"]) EXPECT_EQ(v["byteOffset"].get<size_t>() % 4, 0u);
 }
 
 TEST(BscGltf, WithoutNormalsOrColours) {

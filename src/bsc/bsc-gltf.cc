@@ -82,6 +82,9 @@ void GltfExportOptions::Register(OptionsItf *opts) {
                  "glTF: metres per model unit (the models are in mm)");
   opts->Register("gltf-normals", &normals,
                  "glTF: write vertex normals and their morph-target deltas");
+  opts->Register("gltf-sparse-targets", &sparse_targets,
+                 "glTF: store morph-target deltas as sparse accessors (only "
+                 "the vertices a shape moves; smaller files)");
 }
 
 void GltfExportOptions::Validate() const {
@@ -92,7 +95,8 @@ void GltfExportOptions::Validate() const {
 std::string GltfExportOptions::ToString() const {
   std::ostringstream os;
   os << "gltf-unit-scale=" << unit_scale
-     << " gltf-normals=" << (normals ? "true" : "false");
+     << " gltf-normals=" << (normals ? "true" : "false")
+     << " gltf-sparse-targets=" << (sparse_targets ? "true" : "false");
   return os.str();
 }
 
@@ -185,6 +189,30 @@ size_t GltfFaceWriter::AddView(const std::string &bytes, int32 target) {
   return views_.size() - 1;
 }
 
+GltfFaceWriter::TargetData GltfFaceWriter::AddTarget(const MatrixF &values) {
+  TargetData d;
+  if (!opts_.sparse_targets) {
+    d.view = AddView(Vec3Bytes(values), kArrayBuffer);
+    return d;
+  }
+  std::string idx, val;
+  for (int32 i = 0; i < num_vertices_; ++i) {
+    if (values(i, 0) == 0 && values(i, 1) == 0 && values(i, 2) == 0) continue;
+    if (index_uint32_)
+      AppendU32(static_cast<uint32>(i), &idx);
+    else
+      AppendU16(static_cast<uint32>(i), &idx);
+    for (int c = 0; c < 3; ++c) AppendF32(values(i, c), &val);
+    ++d.sparse_count;
+  }
+  // Sparse views carry no target: they are not vertex buffers themselves.
+  if (d.sparse_count > 0) {
+    d.view_indices = AddView(idx, 0);
+    d.view_values = AddView(val, 0);
+  }
+  return d;
+}
+
 GltfFaceWriter::GltfFaceWriter(const BlendshapeModel &model,
                                const GltfExportOptions &opts)
     : opts_(opts) {
@@ -241,11 +269,11 @@ GltfFaceWriter::GltfFaceWriter(const BlendshapeModel &model,
       b[3 + c] = ds.col(c).maxCoeff();
     }
     target_bounds_.push_back(b);
-    view_target_pos_.push_back(AddView(Vec3Bytes(ds), kArrayBuffer));
+    target_pos_.push_back(AddTarget(ds));
     if (opts_.normals) {
       MatrixF moved = model.Neutral() + d, nrm;
       UnitNormals(moved, tris, &nrm0, &nrm);
-      view_target_nrm_.push_back(AddView(Vec3Bytes(nrm - nrm0), kArrayBuffer));
+      target_nrm_.push_back(AddTarget(nrm - nrm0));
     }
   }
 }
@@ -303,12 +331,29 @@ std::string GltfFaceWriter::MakeGlb(const std::string &name,
        {"count", num_indices_},
        {"type", "SCALAR"}});
   const int32 acc_indices = static_cast<int32>(accessors.size() - 1);
+  // A morph target's accessor: dense, sparse over implicit zeros, or (no
+  // vertex moves) implicit zeros alone, which the spec allows.
+  const int32 sparse_index_type = index_uint32_ ? kUnsignedInt : kUnsignedShort;
+  auto target = [&](const TargetData &d) {
+    if (d.view >= 0) return vec3(d.view, num_vertices_);
+    ordered_json a = {{"componentType", kFloat},
+                      {"count", num_vertices_},
+                      {"type", "VEC3"}};
+    if (d.sparse_count > 0)
+      a["sparse"] = {{"count", d.sparse_count},
+                     {"indices",
+                      {{"bufferView", d.view_indices},
+                       {"componentType", sparse_index_type}}},
+                     {"values", {{"bufferView", d.view_values}}}};
+    accessors.push_back(a);
+    return static_cast<int32>(accessors.size() - 1);
+  };
   ordered_json targets = ordered_json::array();
   for (int32 k = 0; k < n; ++k) {
     ordered_json t;
-    t["POSITION"] = vec3(view_target_pos_[k], num_vertices_);
+    t["POSITION"] = target(target_pos_[k]);
     bounds(&target_bounds_[k][0], &target_bounds_[k][3]);
-    if (opts_.normals) t["NORMAL"] = vec3(view_target_nrm_[k], num_vertices_);
+    if (opts_.normals) t["NORMAL"] = target(target_nrm_[k]);
     targets.push_back(t);
   }
   accessors.push_back({{"bufferView", view_times},

@@ -34,6 +34,9 @@ namespace lipkit {
 struct GltfExportOptions {
   double unit_scale = 0.001;  ///< metres per model unit (models are in mm)
   bool normals = true;        ///< write NORMAL and per-target NORMAL deltas
+  /// Morph-target deltas as sparse accessors (only the vertices a shape
+  /// moves): about 40% smaller files for the generic model.
+  bool sparse_targets = false;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
@@ -87,7 +90,16 @@ class GltfFaceWriter {
     size_t offset, length;
     int32 target;  // 34962 vertex data, 34963 indices, 0 none
   };
+  // One morph-target attribute: a dense view, or (sparse) the vertices it
+  // moves; with neither (nothing moves) the accessor is all zeros.
+  struct TargetData {
+    int32 view = -1;          // dense values
+    int32 sparse_count = 0;   // number of vertices listed
+    int32 view_indices = -1;  // sparse vertex indices
+    int32 view_values = -1;   // sparse values
+  };
   size_t AddView(const std::string &bytes, int32 target);
+  TargetData AddTarget(const MatrixF &values);
 
   GltfExportOptions opts_;
   int32 num_vertices_ = 0, num_indices_ = 0;
@@ -100,7 +112,7 @@ class GltfFaceWriter {
   std::vector<View> views_;
   // View indices of the mesh data.
   int32 view_pos_ = -1, view_nrm_ = -1, view_col_ = -1, view_idx_ = -1;
-  std::vector<int32> view_target_pos_, view_target_nrm_;
+  std::vector<TargetData> target_pos_, target_nrm_;
 };
 
 /// Splits a .glb into its JSON text and BIN chunk, checking the header

@@ -52,6 +52,14 @@ if (what === 'summary') {
   console.log('position bounds (m) ' + pos.min.map((v) => v.toFixed(4)).join(' ') + ' / ' +
               pos.max.map((v) => v.toFixed(4)).join(' '));
   console.log('targets ' + n + ', target attributes ' + Object.keys(prim.targets[0]).join(' '));
+  const kinds = { dense: 0, sparse: 0, zero: 0 };
+  for (const t of prim.targets)
+    for (const a of Object.values(t)) {
+      const acc = gltf.accessors[a];
+      ++kinds[acc.bufferView !== undefined ? 'dense' : acc.sparse ? 'sparse' : 'zero'];
+    }
+  console.log('target accessors ' + kinds.dense + ' dense, ' + kinds.sparse + ' sparse, ' +
+              kinds.zero + ' zero');
   console.log('targetNames ' + targetNames.join(' '));
   console.log('mesh weights ' + mesh.weights.length + ', all zero ' + mesh.weights.every((w) => w === 0));
   console.log('animation ' + anim.name + ', channels ' + anim.channels.length + ', path ' +
