@@ -163,11 +163,13 @@ int main(int argc, char *argv[]) {
           }
           cls = ClassifyLipFrames(bil, pau, static_cast<int32>(T), frame_rate, core, pause_margin);
         }
-        if (GetVerboseLevel() >= 2)
-          for (Eigen::Index t = 0; t < T; ++t)
+        if (GetVerboseLevel() >= 2) {
+          for (Eigen::Index t = 0; t < T; ++t) {
             LK_VLOG(2) << key << " frame " << t << " class " << (cls.empty() ? 0 : cls[t])
                        << " opening ref " << frames.opening_ref(t) << " pred "
                        << frames.opening_pred(t) << " max lip error " << frames.max_error(t);
+          }
+        }
         acc.Add(frames, cls, lip_opts.closed_mm);
         if (per_utt.IsOpen()) per_utt.Write(key, static_cast<double>(frames.max_error.mean()));
         ++num_done;
