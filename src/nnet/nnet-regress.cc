@@ -911,9 +911,14 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
     } else {
       cv = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, &trained);
       const double loss_new = cv.stats.Mae(), loss_prev = st.loss;
-      const bool accept = loss_new < st.loss ||
-                          iter <= newbob.keep_lr_iters ||
-                          iter <= newbob.min_iters;
+      // A diverged epoch (NaN or infinite held-out MAE) is never accepted,
+      // whatever --min-iters or --keep-lr-iters say.
+      const bool finite = std::isfinite(loss_new);
+      if (!finite)
+        LK_WARN << "Epoch " << iter << " diverged: the held-out MAE is " << loss_new
+                << "; the epoch is rejected (try a lower --learn-rate)";
+      const bool accept = finite && (loss_new < st.loss || iter <= newbob.keep_lr_iters ||
+                                     iter <= newbob.min_iters);
       LK_LOG << "Epoch " << iter << ": held-out MAE " << loss_new << ", "
              << (accept ? "accepted" : "rejected") << " (previous "
              << loss_prev << ")";

@@ -461,8 +461,14 @@ void TrainNewbob(
       std::unique_ptr<FrameSource> cv_src = make_heldout();
       cv = RunXentEpoch(cv_src.get(), false, opts, 0.0, 0, 0, &trained);
       const double loss_new = cv.stats.AvgLoss(), loss_prev = st.loss;
-      const bool accept = loss_new < st.loss || iter <= newbob.keep_lr_iters ||
-                          iter <= newbob.min_iters;
+      // A diverged epoch (NaN or infinite held-out loss) is never accepted,
+      // whatever --min-iters or --keep-lr-iters say.
+      const bool finite = std::isfinite(loss_new);
+      if (!finite)
+        LK_WARN << "Epoch " << iter << " diverged: the held-out loss is " << loss_new
+                << "; the epoch is rejected (try a lower --learn-rate)";
+      const bool accept = finite && (loss_new < st.loss || iter <= newbob.keep_lr_iters ||
+                                     iter <= newbob.min_iters);
       LK_LOG << "Epoch " << iter << ": held-out loss " << loss_new
              << ", frame accuracy " << 100 * cv.stats.Accuracy() << "%, "
              << (accept ? "accepted" : "rejected") << " (previous loss "
