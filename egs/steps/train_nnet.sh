@@ -180,23 +180,9 @@ if [ "$stage" -le 2 ]; then
   if [ -n "$proto" ]; then
     cp "$proto" "$dir/nnet.proto"
   else
-    {
-      echo "<NnetProto>"
-      echo "<GlobalNormalize> <InputDim> $feat_dim"
-      echo "<Splice> <LeftContext> $splice <RightContext> $splice"
-      if [ "$conv_filters" -gt 0 ]; then
-        echo "<TimeFreqConvolution> <NumFrames> $((2 * splice + 1)) <PatchBins> $conv_patch_bins <PatchStep> 1 <NumFilters> $conv_filters"
-        echo "<Selu>"
-      fi
-      for _ in $(seq "$num_hidden"); do
-        echo "<AffineTransform> <OutputDim> $hidden_dim"
-        echo "<Selu>"
-      done
-      [ "$bottleneck_dim" -gt 0 ] && echo "<LinearTransform> <OutputDim> $bottleneck_dim"
-      echo "<AffineTransform> <OutputDim> $num_pdfs"
-      echo "<Softmax>"
-      echo "</NnetProto>"
-    } > "$dir/nnet.proto"
+    utils/make_am_proto.sh --feat-dim "$feat_dim" --splice "$splice" --conv-filters "$conv_filters" \
+      --conv-patch-bins "$conv_patch_bins" --num-hidden "$num_hidden" --hidden-dim "$hidden_dim" \
+      --bottleneck-dim "$bottleneck_dim" "$num_pdfs" > "$dir/nnet.proto"
   fi
   echo "$0: stage 2: nnet-init $dir/nnet.proto (log: $dir/log/nnet-init.log)"
   $cmd "$dir/log/nnet-init.log" \

@@ -98,6 +98,12 @@ TEST(BscNames, ColumnMapFindsEachTargetNameOrMinusOne) {
   BscNames to({"eyeBlinkLeft", "mouthPucker", "jawOpen"}, "to");
   EXPECT_EQ(ColumnMap(from, to), (std::vector<int32>{-1, 2, 0}));
   EXPECT_EQ(ColumnMap(to, to), (std::vector<int32>{0, 1, 2}));
+  MatrixF in(2, 3), out;
+  in << 1, 2, 3, 4, 5, 6;
+  MapColumns(in, ColumnMap(from, to), -1.0f, &out);
+  MatrixF want(2, 3);
+  want << -1, 3, 1, -1, 6, 4;
+  EXPECT_EQ(out, want);
 }
 
 }  // namespace

@@ -142,4 +142,10 @@ std::vector<int32> ColumnMap(const BscNames &from, const BscNames &to) {
   return map;
 }
 
+void MapColumns(const MatrixF &in, const std::vector<int32> &map, float fill, MatrixF *out) {
+  out->setConstant(in.rows(), static_cast<Eigen::Index>(map.size()), fill);
+  for (size_t j = 0; j < map.size(); ++j)
+    if (map[j] >= 0) out->col(j) = in.col(map[j]);
+}
+
 }  // namespace lipkit

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "base/types.h"
+#include "matrix/matrix-common.h"
 
 namespace lipkit {
 
@@ -65,6 +66,10 @@ class BscNames {
 /// For each name of `to`, its column in `from`, or -1 when `from` lacks it
 /// (e.g. 32 predicted speech shapes into the 51 columns of a face model).
 std::vector<int32> ColumnMap(const BscNames &from, const BscNames &to);
+
+/// Rearranges columns by a ColumnMap: out column j is in.col(map[j]), or
+/// `fill` where map[j] is -1.
+void MapColumns(const MatrixF &in, const std::vector<int32> &map, float fill, MatrixF *out);
 
 /// Splits "a,b,c" (spaces around commas allowed) into names; "" gives none.
 std::vector<std::string> SplitNameList(const std::string &list);

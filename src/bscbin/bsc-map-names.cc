@@ -57,9 +57,7 @@ int main(int argc, char *argv[]) {
         ++num_fail;
         continue;
       }
-      out.setConstant(in.rows(), to.Dim(), fill);
-      for (int32 j = 0; j < to.Dim(); ++j)
-        if (map[j] >= 0) out.col(j) = in.col(map[j]);
+      MapColumns(in, map, fill, &out);
       writer.Write(key, out);
       ++num_done;
     }

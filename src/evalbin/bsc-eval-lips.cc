@@ -20,18 +20,6 @@
 namespace lipkit {
 namespace {
 
-// Copies the columns of `in` (named by `names`) into the model's column
-// order; shapes the names do not have are 0.  `keep`, if not null, limits
-// the copy to the model columns it marks.
-void ToModelColumns(const MatrixF &in, const BscNames &names, const BlendshapeModel &model,
-                    const std::vector<bool> *keep, MatrixF *out) {
-  out->setZero(in.rows(), model.NumShapes());
-  for (int32 j = 0; j < model.NumShapes(); ++j) {
-    int32 c = names.Index(model.Names()[j]);
-    if (c >= 0 && (keep == nullptr || (*keep)[j])) out->col(j) = in.col(c);
-  }
-}
-
 std::string Fixed(double v, int prec) {
   if (std::isnan(v)) return "nan";
   std::ostringstream os;
@@ -97,10 +85,16 @@ int main(int argc, char *argv[]) {
     BscNames pred_names = BscNames::Read(names_file.empty() ? pred_names_file : names_file);
     BlendshapeModel model;
     ReadBlendshapeModel(po.GetArg(1), &model);
-    std::vector<bool> predicted(model.NumShapes(), false);
+    // Model columns from each archive's columns; the reference keeps only
+    // the predicted shapes unless --ref-all-shapes.
+    const BscNames model_names(model.Names(), po.GetArg(1));
+    const std::vector<int32> pred_map = ColumnMap(pred_names, model_names);
+    std::vector<int32> ref_map = ColumnMap(ref_names, model_names);
     int32 num_matched = 0;
-    for (int32 j = 0; j < model.NumShapes(); ++j)
-      if (pred_names.Index(model.Names()[j]) >= 0) predicted[j] = true, ++num_matched;
+    for (size_t j = 0; j < pred_map.size(); ++j) {
+      if (pred_map[j] >= 0) ++num_matched;
+      else if (!ref_all_shapes) ref_map[j] = -1;
+    }
     if (num_matched == 0)
       LK_ERR << "none of the predicted names (" << pred_names.Source()
              << ") is a shape of the model " << po.GetArg(1);
@@ -147,8 +141,8 @@ int main(int argc, char *argv[]) {
           LK_ERR << "the reference has " << ref.rows() << " frames, the prediction " << pred.rows()
                  << " (--length-tolerance=" << length_tolerance << ")";
         MatrixF r, p;
-        ToModelColumns(ref.topRows(T), ref_names, model, ref_all_shapes ? nullptr : &predicted, &r);
-        ToModelColumns(pred.topRows(T), pred_names, model, nullptr, &p);
+        MapColumns(ref.topRows(T), ref_map, 0.0f, &r);
+        MapColumns(pred.topRows(T), pred_map, 0.0f, &p);
         LipFrames frames;
         ComputeLipFrames(model, lip_verts, model.Landmarks()[opening[0]],
                          model.Landmarks()[opening[1]], r, p, &frames);

@@ -3,17 +3,14 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "face/blendshape-model.h"
 
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "base/log.h"
 #include "matrix/kaldi-matrix.h"
+#include "util/file-utils.h"
 #include "util/io-funcs.h"
 #include "util/kaldi-io.h"
 #include "util/text-utils.h"
@@ -145,17 +142,6 @@ void BlendshapeModel::Read(std::istream &is, bool binary) {
 
 namespace {
 
-bool IsDirectory(const std::string &path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-void MakeDirectory(const std::string &path) {
-  if (mkdir(path.c_str(), 0777) != 0 && errno != EEXIST)
-    LK_ERR << "could not create directory " << path << ": "
-           << std::strerror(errno);
-}
-
 void WriteTextFile(const std::string &filename, const std::string &text) {
   WriteFileAtomic(filename, text);
 }
@@ -180,16 +166,7 @@ void ReadBlendshapeModel(const std::string &rxfilename, BlendshapeModel *m) {
 void WriteBlendshapeModel(const std::string &filename, bool binary,
                           const BlendshapeModel &m) {
   m.Check();
-  std::ostringstream os;
-  InitKaldiOutputStream(os, binary);
-  m.Write(os, binary);
-  if (filename == "-") {
-    Output out(filename, binary, false);
-    out.Stream() << os.str();
-    if (!out.Close()) LK_ERR << "could not write model to standard output";
-  } else {
-    WriteFileAtomic(filename, os.str());
-  }
+  WriteKaldiObjectAtomic(filename, binary, [&](std::ostream &os) { m.Write(os, binary); });
 }
 
 void ReadObj(const std::string &filename, MatrixF *verts, MatrixF *colors,
@@ -308,8 +285,7 @@ void ReadNamesFile(const std::string &rxfilename,
 
 void WriteObjRig(const std::string &dir, const BlendshapeModel &m) {
   m.Check();
-  MakeDirectory(dir);
-  MakeDirectory(dir + "/shapes");
+  MakeDirectories(dir + "/shapes");
   WriteObj(dir + "/neutral.obj", m.Neutral(), m.Colors(), m.Triangles());
   MatrixF empty, shape(m.NumVertices(), 3);
   std::ostringstream names;
@@ -347,8 +323,7 @@ void ReadObjRig(const std::string &dir, BlendshapeModel *m) {
   }
   std::vector<int32> lms;
   std::string lmfile = dir + "/landmarks.txt";
-  struct stat st;
-  if (stat(lmfile.c_str(), &st) == 0) {
+  if (FileExists(lmfile)) {
     std::istringstream is(ReadWholeFile(lmfile));
     std::string tok;
     while (is >> tok) {

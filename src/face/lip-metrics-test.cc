@@ -32,16 +32,6 @@ std::vector<int32> DefaultLips(const BlendshapeModel &m) {
 }
 }  // namespace
 
-TEST(LipMetrics, ParseIndexList) {
-  EXPECT_EQ(ParseIndexList("48:51", "x"), (std::vector<int32>{48, 49, 50, 51}));
-  EXPECT_EQ(ParseIndexList("61,64", "x"), (std::vector<int32>{61, 64}));
-  EXPECT_EQ(ParseIndexList("7", "x"), (std::vector<int32>{7}));
-  EXPECT_THROW(ParseIndexList("5:3", "x"), Error);
-  EXPECT_THROW(ParseIndexList("a,1", "x"), Error);
-  EXPECT_THROW(ParseIndexList("1,,2", "x"), Error);
-  EXPECT_THROW(ParseIndexList("-1", "x"), Error);
-}
-
 TEST(LipMetrics, LipVerticesAreAroundTheMouth) {
   const BlendshapeModel &m = Generic();
   std::vector<int32> lips = DefaultLips(m);

@@ -36,37 +36,6 @@ void LipMetricsOptions::Validate() const {
     LK_ERR << "--lip-landmarks needs at least three indices, got '" << lip_landmarks << "'";
 }
 
-std::vector<int32> ParseIndexList(const std::string &spec, const std::string &what) {
-  auto parse_int = [&](const std::string &s) {
-    size_t pos = 0;
-    long v = -1;
-    try {
-      v = std::stol(s, &pos);
-    } catch (const std::exception &) {
-      pos = 0;
-    }
-    if (s.empty() || pos != s.size() || v < 0 || v > std::numeric_limits<int32>::max())
-      LK_ERR << what << ": expected a non-negative index, got '" << s << "' in '" << spec << "'";
-    return static_cast<int32>(v);
-  };
-  std::vector<int32> out;
-  size_t colon = spec.find(':');
-  if (colon != std::string::npos) {
-    int32 a = parse_int(spec.substr(0, colon)), b = parse_int(spec.substr(colon + 1));
-    if (b < a) LK_ERR << what << ": empty range '" << spec << "'";
-    for (int32 i = a; i <= b; ++i) out.push_back(i);
-    return out;
-  }
-  size_t start = 0;
-  while (start <= spec.size()) {
-    size_t comma = spec.find(',', start);
-    if (comma == std::string::npos) comma = spec.size();
-    out.push_back(parse_int(spec.substr(start, comma - start)));
-    start = comma + 1;
-  }
-  return out;
-}
-
 std::vector<int32> SelectLipVertices(const BlendshapeModel &model,
                                      const std::vector<int32> &contour_landmarks,
                                      float depth_mm) {

@@ -34,6 +34,7 @@
 #include "face/blendshape-model.h"
 #include "matrix/matrix-common.h"
 #include "util/options-itf.h"
+#include "util/text-utils.h"
 
 namespace lipkit {
 
@@ -45,9 +46,6 @@ struct LipMetricsOptions {
   void Register(OptionsItf *opts);
   void Validate() const;
 };
-
-/// Parses "a:b" (inclusive) or "a,b,c" into indices; throws on bad text.
-std::vector<int32> ParseIndexList(const std::string &spec, const std::string &what);
 
 /// The lip vertices of `model` as described above: neutral vertices inside
 /// the polygon of the contour landmarks (x-y plane) and within `depth_mm`

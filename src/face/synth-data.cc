@@ -3,18 +3,15 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "face/synth-data.h"
 
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <sstream>
 
 #include "base/log.h"
 #include "matrix/table-types.h"
+#include "util/file-utils.h"
 #include "util/kaldi-io.h"
 #include "util/text-utils.h"
 
@@ -148,15 +145,6 @@ void SynthRgbdOptions::Register(OptionsItf *o) {
 void SynthRgbdOptions::Validate() const {
   if (depth_every < 1) LK_ERR << "--depth-every must be >= 1";
   noise.Validate();
-}
-
-void MakeDirectories(const std::string &dir) {
-  for (std::size_t pos = 1; pos <= dir.size(); ++pos) {
-    if (pos != dir.size() && dir[pos] != '/') continue;
-    std::string sub = dir.substr(0, pos);
-    if (mkdir(sub.c_str(), 0777) != 0 && errno != EEXIST)
-      LK_ERR << "could not create directory " << sub << ": " << std::strerror(errno);
-  }
 }
 
 void WriteSyntheticUtterance(const BlendshapeModel &model, const MatrixF &bsc,

@@ -77,9 +77,6 @@ void WriteSyntheticUtterance(const BlendshapeModel &model, const MatrixF &bsc,
                              const SynthRgbdOptions &opts, uint32 seed,
                              const std::string &dir, const std::string &key);
 
-/// Creates a directory (and its parents); throws on failure.
-void MakeDirectories(const std::string &dir);
-
 }  // namespace lipkit
 
 #endif  // LIPKIT_FACE_SYNTH_DATA_H_

@@ -9,6 +9,7 @@
 #include "face/face-render.h"
 #include "face/synth-data.h"
 #include "matrix/table-types.h"
+#include "util/file-utils.h"
 #include "util/parse-options.h"
 #include "util/text-utils.h"
 

@@ -7,6 +7,7 @@
 #include "face/synth-data.h"
 #include "matrix/table-types.h"
 #include "util/kaldi-io.h"
+#include "util/file-utils.h"
 #include "util/parse-options.h"
 
 int main(int argc, char *argv[]) {

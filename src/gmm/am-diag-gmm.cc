@@ -14,8 +14,6 @@
 #include <queue>
 #include <sstream>
 
-#include <sys/stat.h>
-
 #include "base/log.h"
 #include "util/io-funcs.h"
 #include "util/kaldi-io.h"
@@ -237,24 +235,6 @@ void ReadGmmModel(const std::string &rxfilename, TransitionModel *trans_model,
     LK_ERR << "Model " << PrintableRxfilename(rxfilename) << ": the transition "
            << "model has " << trans_model->NumPdfs() << " pdfs, the acoustic "
            << "model " << am->NumPdfs();
-}
-
-void WriteKaldiObjectAtomic(const std::string &wxfilename, bool binary,
-                            const std::function<void(std::ostream &)> &write) {
-  // Only a regular file (or a new one) is replaced by rename; /dev/null or
-  // a named pipe must be written in place.
-  struct stat st;
-  bool regular_or_new = ::stat(wxfilename.c_str(), &st) != 0 || S_ISREG(st.st_mode);
-  if (ClassifyWxfilename(wxfilename) == OutputType::kFile && regular_or_new) {
-    std::ostringstream os;
-    InitKaldiOutputStream(os, binary);
-    write(os);
-    WriteFileAtomic(wxfilename, os.str());
-    return;
-  }
-  Output out(wxfilename, binary);
-  write(out.Stream());
-  if (!out.Close()) LK_ERR << "Failed to write " << PrintableWxfilename(wxfilename);
 }
 
 void WriteGmmModel(const std::string &wxfilename, bool binary,

@@ -6,7 +6,6 @@
 #ifndef LIPKIT_GMM_AM_DIAG_GMM_H_
 #define LIPKIT_GMM_AM_DIAG_GMM_H_
 
-#include <functional>
 #include <istream>
 #include <ostream>
 #include <string>
@@ -85,12 +84,6 @@ void ReadGmmModel(const std::string &rxfilename, TransitionModel *trans_model,
 /// plain file; otherwise (pipe, stdout) directly.
 void WriteGmmModel(const std::string &wxfilename, bool binary,
                    const TransitionModel &trans_model, const AmDiagGmm &am);
-
-/// Calls write(stream) with a Kaldi output stream (binary header if
-/// binary); for a plain file the bytes go to a temporary file that is then
-/// renamed, so a crash never leaves a half-written model.
-void WriteKaldiObjectAtomic(const std::string &wxfilename, bool binary,
-                            const std::function<void(std::ostream &)> &write);
 
 }  // namespace lipkit
 

@@ -300,18 +300,8 @@ void Nnet<Real>::Read(const std::string &rxfilename) {
 
 template <typename Real>
 void Nnet<Real>::Write(const std::string &wxfilename, bool binary) const {
-  if (ClassifyWxfilename(wxfilename) == OutputType::kFile) {
-    std::ostringstream os;
-    InitKaldiOutputStream(os, binary);
-    Write(os, binary);
-    WriteFileAtomic(wxfilename, os.str());
-  } else {
-    Output ko(wxfilename, binary);
-    Write(ko.Stream(), binary);
-    if (!ko.Close())
-      LK_ERR << "Writing model to " << PrintableWxfilename(wxfilename)
-             << " failed";
-  }
+  WriteKaldiObjectAtomic(wxfilename, binary,
+                         [&](std::ostream &os) { Write(os, binary); });
 }
 
 template class Nnet<float>;

@@ -6,13 +6,9 @@
 
 #include "nnet/nnet-regress.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -20,6 +16,7 @@
 #include "base/log.h"
 #include "base/timer.h"
 #include "matrix/table-types.h"
+#include "util/file-utils.h"
 #include "util/kaldi-io.h"
 #include "util/text-utils.h"
 
@@ -40,11 +37,6 @@ UpdatableComponent<BaseFloat> *AsUpdatable(Component<BaseFloat> *c) {
 bool IsTrainable(const Component<BaseFloat> &c) {
   return c.IsUpdatable() &&
          !static_cast<const UpdatableComponent<BaseFloat> &>(c).IsFrozen();
-}
-
-bool FileExists(const std::string &path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0;
 }
 
 }  // namespace
@@ -608,7 +600,7 @@ RegressDataSets::RegressDataSets(const RegressDataOptions &opts,
     return;
   }
   const std::string dir = opts.cache_dir.empty() ? spill_dir : opts.cache_dir;
-  if (!dir.empty()) MakeDirectory(dir);
+  if (!dir.empty()) MakeDirectories(dir);
   const size_t bytes = static_cast<size_t>(std::llround(opts.cache_mb * 1048576.0));
   train_cache_.reset(
       new RegressCache(bytes, dir.empty() ? "" : dir + "/cache-train.ark"));
@@ -750,11 +742,6 @@ void RegressShuffleBuffer::Take(int32 n, MatrixF *inputs, MatrixF *targets) {
 
 // ------------------------------------------------------------- training
 
-void MakeDirectory(const std::string &dir) {
-  if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)
-    LK_ERR << "Cannot create directory " << dir << ": " << std::strerror(errno);
-}
-
 MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
                            const MaeTrainOptions &opts, double learn_rate,
                            uint32 seed, int64 expected_frames, int32 begin,
@@ -844,7 +831,7 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
   NewbobState st;
   bool resumed = false;
   if (!dir.empty()) {
-    MakeDirectory(dir);
+    MakeDirectories(dir);
     if (FileExists(state_file)) {
       st.Read(state_file);
       Nnet<BaseFloat> saved;

@@ -277,9 +277,6 @@ class RegressDataSets {
 
 // ---------------------------------------------------------------- training
 
-/// Creates directory `dir` (one level) unless it exists; throws on failure.
-void MakeDirectory(const std::string &dir);
-
 
 
 /// A bounded buffer of (input, target) frames, filled, shuffled in place

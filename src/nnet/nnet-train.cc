@@ -6,18 +6,15 @@
 
 #include "nnet/nnet-train.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "base/log.h"
 #include "base/timer.h"
 #include "matrix/table-types.h"
+#include "util/file-utils.h"
 #include "util/kaldi-io.h"
 #include "util/table-types.h"
 
@@ -363,11 +360,6 @@ void NewbobState::Read(const std::string &filename) {
 
 namespace {
 
-bool FileExists(const std::string &path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0;
-}
-
 void AppendLine(const std::string &path, const std::string &line) {
   std::ofstream os(path, std::ios::app);
   os << line << '\n';
@@ -403,8 +395,7 @@ void TrainNewbob(
   NewbobState st;
   bool resumed = false;
   if (!dir.empty()) {
-    if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)
-      LK_ERR << "Cannot create directory " << dir << ": " << std::strerror(errno);
+    MakeDirectories(dir);
     if (FileExists(state_file)) {
       st.Read(state_file);
       nnet->Read(dir + "/" + st.best_model);

@@ -6,46 +6,24 @@
 
 #include "nnet/nnet-utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
 #include "base/log.h"
+#include "util/text-utils.h"
 
 namespace lipkit {
 
-namespace {
-int32 ParseIndex(const std::string &s, const std::string &spec) {
-  char *end = nullptr;
-  long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || v < 0)
-    LK_ERR << "Bad component list '" << spec
-           << "' (expected 0-based indices such as 0,2,5:7)";
-  return static_cast<int32>(v);
-}
-}  // namespace
-
 void ParseIndexList(const std::string &spec, int32 num,
                     std::vector<int32> *indices) {
-  indices->clear();
-  std::istringstream is(spec);
-  std::string item;
-  while (std::getline(is, item, ',')) {
-    size_t colon = item.find(':');
-    int32 a, b;
-    if (colon == std::string::npos) {
-      a = b = ParseIndex(item, spec);
-    } else {
-      a = ParseIndex(item.substr(0, colon), spec);
-      b = ParseIndex(item.substr(colon + 1), spec);
-    }
-    if (a > b) LK_ERR << "Bad range " << item << " in '" << spec << "'";
-    if (b >= num)
-      LK_ERR << "Component " << b << " in '" << spec
-             << "' does not exist; the network has " << num << " components";
-    for (int32 i = a; i <= b; i++) indices->push_back(i);
-  }
+  *indices = ParseIndexList(spec, "component list");
   if (indices->empty()) LK_ERR << "Empty component list '" << spec << "'";
+  const int32 top = *std::max_element(indices->begin(), indices->end());
+  if (top >= num)
+    LK_ERR << "Component " << top << " in '" << spec
+           << "' does not exist; the network has " << num << " components";
 }
 
 void AverageNnets(const std::vector<const Nnet<BaseFloat> *> &models,

@@ -6,11 +6,7 @@
 
 #include "seq/smbr-train.h"
 
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -19,6 +15,7 @@
 #include "base/timer.h"
 #include "nnet/nnet-loss.h"
 #include "seq/smbr.h"
+#include "util/file-utils.h"
 #include "util/kaldi-io.h"
 #include "util/kaldi-table.h"
 #include "util/table-types.h"
@@ -299,11 +296,6 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
 
 namespace {
 
-bool FileExists(const std::string &path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0;
-}
-
 void AppendLine(const std::string &path, const std::string &line) {
   std::ofstream os(path, std::ios::app);
   os << line << '\n';
@@ -352,8 +344,7 @@ void TrainSmbr(
   st.train_frames = setup.train_frames;
   bool resumed = false;
   if (!dir.empty()) {
-    if (!FileExists(dir) && mkdir(dir.c_str(), 0777) != 0)
-      LK_ERR << "Cannot create directory " << dir << ": " << std::strerror(errno);
+    MakeDirectories(dir);
     if (FileExists(state_file)) {
       st.Read(state_file);
       nnet->Read(dir + "/" + st.best_model);

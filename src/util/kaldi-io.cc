@@ -609,4 +609,18 @@ void WriteFileAtomic(const std::string &filename,
   }
 }
 
+void WriteKaldiObjectAtomic(const std::string &wxfilename, bool binary,
+                            const std::function<void(std::ostream &)> &write) {
+  if (ClassifyWxfilename(wxfilename) == OutputType::kFile) {
+    std::ostringstream os;
+    InitKaldiOutputStream(os, binary);
+    write(os);
+    WriteFileAtomic(wxfilename, os.str());
+    return;
+  }
+  Output out(wxfilename, binary);
+  write(out.Stream());
+  if (!out.Close()) LK_ERR << "Failed to write " << PrintableWxfilename(wxfilename);
+}
+
 }  // namespace lipkit

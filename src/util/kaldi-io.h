@@ -24,6 +24,7 @@
 #include <memory>
 #include <ostream>
 #include <streambuf>
+#include <functional>
 #include <string>
 
 #include "base/types.h"
@@ -163,6 +164,14 @@ std::string ReadWholeFile(const std::string &rxfilename);
 /// Writes `contents` to `filename` via a temporary file and rename(), so
 /// that a crash never leaves a half-written file.  Throws on failure.
 void WriteFileAtomic(const std::string &filename, const std::string &contents);
+
+/// Writes a Kaldi object: calls write(stream) on a Kaldi output stream
+/// (binary header if binary).  A plain file gets the bytes through
+/// WriteFileAtomic (a crash never leaves a half-written model; devices such
+/// as /dev/null are written in place); a pipe or stdout is written directly.
+/// Throws on failure, naming the wxfilename.
+void WriteKaldiObjectAtomic(const std::string &wxfilename, bool binary,
+                            const std::function<void(std::ostream &)> &write);
 
 }  // namespace lipkit
 

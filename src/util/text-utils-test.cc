@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "base/log.h"
+
 namespace lipkit {
 namespace {
 
@@ -59,6 +61,18 @@ TEST(TextUtils, IsToken) {
   EXPECT_FALSE(IsToken(""));
   EXPECT_FALSE(IsToken("a b"));
   EXPECT_FALSE(IsToken(std::string("a\0b", 3)));
+}
+
+TEST(TextUtils, ParseIndexList) {
+  EXPECT_EQ(ParseIndexList("48:51", "x"), (std::vector<int32>{48, 49, 50, 51}));
+  EXPECT_EQ(ParseIndexList("61,64", "x"), (std::vector<int32>{61, 64}));
+  EXPECT_EQ(ParseIndexList("7", "x"), (std::vector<int32>{7}));
+  EXPECT_THROW(ParseIndexList("5:3", "x"), Error);
+  EXPECT_THROW(ParseIndexList("a,1", "x"), Error);
+  EXPECT_THROW(ParseIndexList("1,,2", "x"), Error);
+  EXPECT_THROW(ParseIndexList("-1", "x"), Error);
+  EXPECT_EQ(ParseIndexList("0,2,5:7", "x"), (std::vector<int32>{0, 2, 5, 6, 7}));
+  EXPECT_TRUE(ParseIndexList("", "x").empty());
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <cstring>
 #include <limits>
 
+#include "base/log.h"
+
 namespace lipkit {
 
 namespace {
@@ -122,6 +124,27 @@ void SplitFirstToken(const std::string &line, std::string *first,
     size_t rlast = rest->find_last_not_of(kWhite);
     rest->erase(rlast + 1);
   }
+}
+
+std::vector<int32> ParseIndexList(const std::string &spec, const std::string &what) {
+  auto index = [&](const std::string &s) {
+    int32 v = -1;
+    if (!ConvertStringToInteger(s, &v) || v < 0)
+      LK_ERR << "Bad " << what << " '" << spec << "' (expected 0-based indices such as 0,2,5:7)";
+    return v;
+  };
+  std::vector<int32> out;
+  if (spec.empty()) return out;
+  std::vector<std::string> items;
+  SplitStringToVector(spec, ",", false, &items);
+  for (const std::string &item : items) {
+    size_t colon = item.find(':');
+    int32 a = index(item.substr(0, colon)), b = a;
+    if (colon != std::string::npos) b = index(item.substr(colon + 1));
+    if (a > b) LK_ERR << "Bad range " << item << " in '" << spec << "'";
+    for (int32 i = a; i <= b; ++i) out.push_back(i);
+  }
+  return out;
 }
 
 }  // namespace lipkit

@@ -28,6 +28,12 @@ bool ConvertStringToInteger(const std::string &str, Int *out);
 template <class Real>
 bool ConvertStringToReal(const std::string &str, Real *out);
 
+/// Parses a list of 0-based indices such as "0,2,5:7" ("a:b" is
+/// inclusive; "" gives none).  Throws "Bad <what> '<spec>' (expected ...)"
+/// on an empty field, a non-number or a negative index, and "Bad range"
+/// when a > b.
+std::vector<int32> ParseIndexList(const std::string &spec, const std::string &what);
+
 /// True if str is a non-empty printable token with no whitespace
 /// (valid as a table key).
 bool IsToken(const std::string &str);

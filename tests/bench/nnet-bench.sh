@@ -42,27 +42,8 @@ with open(feats, 'wb') as f, open(ali, 'w') as a:
         u += 1
 PY
 fi
-cat > "$work/am.proto" <<PROTO
-<NnetProto>
-<GlobalNormalize> <InputDim> 40
-<Splice> <LeftContext> 10 <RightContext> 10
-<TimeFreqConvolution> <NumFrames> 21 <PatchBins> 8 <PatchStep> 1 <NumFilters> 128
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<LinearTransform> <OutputDim> 512
-<AffineTransform> <OutputDim> $senones
-<Softmax>
-</NnetProto>
-PROTO
+# The paper's network over $senones outputs.
+"$root/utils/make_am_proto.sh" $senones > "$work/am.proto"
 "$bin/nnet-init" --print-args=false --seed=1 "$work/am.proto" "$work/am.nnet" 2>/dev/null
 gcc -O2 -o "$work/sgemm-peak" "$here/sgemm-peak.c" -lopenblas
 

@@ -40,25 +40,8 @@ with open(feats, 'wb') as f, open(bsc, 'wb') as b:
         u += 1
 PY
 fi
-cat > "$work/am.proto" <<PROTO
-<GlobalNormalize> <InputDim> 40
-<Splice> <LeftContext> 10 <RightContext> 10
-<TimeFreqConvolution> <NumFrames> 21 <PatchBins> 8 <PatchStep> 1 <NumFilters> 128
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<LinearTransform> <OutputDim> 512
-<AffineTransform> <OutputDim> $senones
-<Softmax>
-PROTO
+# The paper's network over $senones outputs.
+"$root/utils/make_am_proto.sh" $senones > "$work/am.proto"
 "$bin/nnet-init" --seed=1 "$work/am.proto" "$work/am.nnet" 2>/dev/null
 
 median() { sort -n | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }

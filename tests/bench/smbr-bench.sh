@@ -47,27 +47,8 @@ with open(feats, 'wb') as f, open(pdf, 'w') as a, open(phones, 'w') as p:
         u += 1
 PY
 fi
-cat > "$work/am.proto" <<PROTO
-<NnetProto>
-<GlobalNormalize> <InputDim> 40
-<Splice> <LeftContext> 10 <RightContext> 10
-<TimeFreqConvolution> <NumFrames> 21 <PatchBins> 8 <PatchStep> 1 <NumFilters> 128
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<AffineTransform> <OutputDim> 1024
-<Selu>
-<LinearTransform> <OutputDim> 512
-<AffineTransform> <OutputDim> 122
-<Softmax>
-</NnetProto>
-PROTO
+# The paper's network over 122 outputs.
+"$root/utils/make_am_proto.sh" 122 > "$work/am.proto"
 "$bin/nnet-init" --print-args=false --seed=1 "--norm-feats=ark:$feats" "$work/am.proto" "$work/am.nnet" 2>/dev/null
 
 echo "smbr-bench: $frames frames (300 per utterance), 122 pdfs, phone $order-gram, one thread, median of $runs runs"
