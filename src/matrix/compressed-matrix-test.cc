@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "base/log.h"
+#include "matrix/archive-test-utils.h"
 #include "matrix/kaldi-matrix.h"
 
 namespace lipkit {
@@ -25,45 +26,9 @@ namespace {
 const char kData[] = "tests/data/kaldi/";
 const char kFormats[] = "tests/data/kaldi/formats/";
 
-std::string ReadFile(const std::string &path) {
-  std::ifstream is(path, std::ios::binary);
-  EXPECT_TRUE(is.good()) << "cannot open " << path;
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-// Archive parsing for the tests only: "key " then the holder's Read().
-template <class Holder>
-std::vector<std::pair<std::string, typename Holder::T>> ParseArchive(
-    const std::string &bytes) {
-  std::istringstream is(bytes);
-  std::vector<std::pair<std::string, typename Holder::T>> out;
-  while (true) {
-    while (is.peek() == '\n') is.get();
-    if (is.peek() == EOF) break;
-    std::string key;
-    int c;
-    while ((c = is.get()) != EOF && c != ' ') key.push_back(static_cast<char>(c));
-    if (c == EOF) LK_ERR << "archive truncated in key '" << key << "'";
-    Holder h;
-    h.Read(is);
-    out.emplace_back(key, h.Value());
-  }
-  return out;
-}
-
-template <class Holder>
-std::string WriteArchive(
-    const std::vector<std::pair<std::string, typename Holder::T>> &items,
-    bool binary) {
-  std::ostringstream os;
-  for (const auto &kv : items) {
-    os << kv.first << ' ';
-    Holder::Write(os, binary, kv.second);
-  }
-  return os.str();
-}
+using test_utils::ParseArchive;
+using test_utils::ReadFile;
+using test_utils::WriteArchive;
 
 // Compresses every matrix of a float archive with one method.
 std::string CompressArchive(const std::string &float_ark_or_text,
