@@ -122,16 +122,10 @@ if run_stage 5; then
 fi
 if run_stage 6; then
   for init in am rand; do
-    d=exp/regress_$init; mkdir -p "$d/log"
+    d=exp/regress_$init
     step 6 "regressor ($init)" "$d/log"
-    extra=""; [ "$init" = rand ] && extra="--random-init=true"
-    # shellcheck disable=SC2086
-    nnet-regress $extra --target-names="$n51" --target-columns="$s32" \
-      --cv-feats=scp:data/av/dev/feats.scp --cv-targets=scp:exp/av/dev/bsc_fit.scp \
-      --checkpoint-dir="$d/train" "$am/final.nnet" scp:data/av/train/feats.scp \
-      scp:exp/av/train/bsc_fit.scp "$d/final.nnet" 2> "$d/log/regress.log"
-    cp "$s32" "$d/target_names.txt"
-    cp "$root/egs/synth/s5/conf/lmfb60.conf" "$d/fbank.conf"
+    steps/train_regressor.sh --random-init "$([ $init = rand ] && echo true || echo false)" \
+      "$am" data/av/train exp/av/train data/av/dev exp/av/dev "$d"
   done
 fi
 if run_stage 7; then

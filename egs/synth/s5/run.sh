@@ -153,17 +153,9 @@ if run_stage 7; then
   for init in am rand; do
     d=exp/regress_$init
     step 7 "regressor from $([ $init = am ] && echo "the AM $am" || echo "a random start")" "$d/log"
-    mkdir -p "$d/log"
-    extra=""; [ "$init" = rand ] && extra="--random-init=true"
-    # shellcheck disable=SC2086
-    nnet-regress $reg_opts $extra --target-names="$n51" --target-columns="$s32" \
-      --cv-feats=scp:data/av/dev/feats.scp --cv-targets=scp:exp/av/dev/bsc_fit.scp \
-      --checkpoint-dir="$d/train" --num-threads="$nj" \
-      "$am/final.nnet" scp:data/av/train/feats.scp scp:exp/av/train/bsc_fit.scp "$d/final.nnet" \
-      2> "$d/log/regress.log" || err "nnet-regress failed (see $d/log/regress.log)"
-    cp "$s32" "$d/target_names.txt"
-    cp conf/lmfb60.conf "$d/fbank.conf"
-    tail -n 1 "$d/log/regress.log" >&2
+    steps/train_regressor.sh --random-init "$([ $init = rand ] && echo true || echo false)" \
+      --regress-opts "$reg_opts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
+      "$am" data/av/train exp/av/train data/av/dev exp/av/dev "$d"
   done
 fi
 
