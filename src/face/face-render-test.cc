@@ -104,7 +104,7 @@ TEST(SensorNoise, StatisticsFollowTheModel) {
 
 TEST(FaceRenderer, RendersTheGenericFace) {
   std::vector<std::string> names;
-  ReadNamesFile("models/arkit51_names.txt", &names);
+  ReadNamesFile("conf/bsc_names_51.txt", &names);
   BlendshapeModel m;
   MakeGenericModel(names, GenericModelOptions(), &m);
   Camera cam;
@@ -174,7 +174,7 @@ namespace lipkit {
 
 TEST(RenderPortrait, ViewsDifferAndPanelsConcatenate) {
   std::vector<std::string> names;
-  ReadNamesFile("models/arkit51_names.txt", &names);
+  ReadNamesFile("conf/bsc_names_51.txt", &names);
   BlendshapeModel m;
   GenericModelOptions go;
   go.grid_spacing = 6;

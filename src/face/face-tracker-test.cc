@@ -22,7 +22,7 @@ namespace {
 const BlendshapeModel &Subject() {
   static BlendshapeModel *m = [] {
     std::vector<std::string> names;
-    ReadNamesFile("models/arkit51_names.txt", &names);
+    ReadNamesFile("conf/bsc_names_51.txt", &names);
     BlendshapeModel g;
     MakeGenericModel(names, GenericModelOptions(), &g);
     auto *s = new BlendshapeModel;

@@ -17,7 +17,7 @@ const BlendshapeModel &Generic() {
   static BlendshapeModel *m = [] {
     auto *model = new BlendshapeModel;
     std::vector<std::string> names;
-    ReadNamesFile("models/arkit51_names.txt", &names);
+    ReadNamesFile("conf/bsc_names_51.txt", &names);
     GenericModelOptions opts;
     opts.grid_spacing = 5.0f;
     MakeGenericModel(names, opts, model);

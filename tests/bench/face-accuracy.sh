@@ -12,7 +12,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/face-acc.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 {
-  bsc-make-generic-model "$root/models/arkit51_names.txt" generic.mdl
+  bsc-make-generic-model "$root/conf/bsc_names_51.txt" generic.mdl
   bsc-make-subject generic.mdl 3 subject.mdl
   bsc-synth-trajectory --seed=21 subject.mdl 1 "$frames" ark:bsc_true.ark ark:pose_true.ark
 } 2> prepare.log

@@ -16,7 +16,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/face-bench.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 {
-  bsc-make-generic-model "$root/models/arkit51_names.txt" generic.mdl
+  bsc-make-generic-model "$root/conf/bsc_names_51.txt" generic.mdl
   bsc-make-subject generic.mdl 3 subject.mdl
   bsc-synth-trajectory --seed=11 subject.mdl 1 "$frames" ark:bsc_true.ark ark:pose_true.ark
   bsc-synth-rgbd --write-color=false subject.mdl ark:bsc_true.ark ark:pose_true.ark synth
