@@ -24,6 +24,41 @@ TransitionModel MakeModel() {
   return TransitionModel(ctx, topo);
 }
 
+TEST(TransitionModel, TriphoneTreeGivesEveryContextsPdf) {
+  // Phones 1..3; a width-3 tree whose centre-state pdf of phone 2 depends
+  // on whether the right neighbour is phone 1; every other (phone, class)
+  // has its own pdf.  Pdf numbering: phone p class c -> 3(p-1)+c, and the
+  // extra pdf 9 for phone 2, class 1 before phone 1.
+  HmmTopology topo = MakeStandardTopology({1, 2, 3}, {});
+  std::vector<std::unique_ptr<EventMap>> by_phone;
+  by_phone.push_back(nullptr);  // phone 0
+  for (int32 p = 1; p <= 3; ++p) {
+    std::vector<std::unique_ptr<EventMap>> by_class;
+    for (int32 c = 0; c < 3; ++c) {
+      if (p == 2 && c == 1)
+        by_class.push_back(EventMap::Split(2, {1}, EventMap::Constant(9),
+                                           EventMap::Constant(4)));
+      else
+        by_class.push_back(EventMap::Constant(3 * (p - 1) + c));
+    }
+    by_phone.push_back(EventMap::Table(kPdfClass, std::move(by_class)));
+  }
+  ContextDependency ctx(3, 1, EventMap::Table(1, std::move(by_phone)));
+  TransitionModel tm(ctx, topo);
+  EXPECT_EQ(tm.NumPdfs(), 10);
+  EXPECT_EQ(tm.NumTransitionStates(), 10);
+  EXPECT_GT(tm.TupleToTransitionState(2, 1, 9), 0);
+  EXPECT_GT(tm.TupleToTransitionState(2, 1, 4), 0);
+  EXPECT_EQ(tm.TupleToTransitionState(2, 0, 9), -1);
+  // A round trip keeps the tuples.
+  std::ostringstream os;
+  tm.Write(os, true);
+  std::istringstream is(os.str());
+  TransitionModel tm2;
+  tm2.Read(is, true);
+  EXPECT_TRUE(tm.Compatible(tm2));
+}
+
 TEST(HmmTopology, TextAndBinaryRoundTrip) {
   HmmTopology topo = MakeStandardTopology({1, 2, 3}, {4});
   for (bool binary : {false, true}) {

@@ -28,18 +28,47 @@ void MleTransitionUpdateConfig::Register(OptionsItf *opts) {
 TransitionModel::TransitionModel(const ContextDependency &ctx_dep,
                                  const HmmTopology &topo)
     : topo_(topo) {
-  if (ctx_dep.ContextWidth() != 1)
-    LK_ERR << "TransitionModel: only context-independent trees (width 1) "
-           << "are supported here; the tree has width "
-           << ctx_dep.ContextWidth();
+  const int32 n = ctx_dep.ContextWidth(), p = ctx_dep.CentralPosition();
+  // The pdfs a (phone, hmm-state) can take are found by asking the tree
+  // about every context window: 0 (no phone, at the utterance edges) or
+  // any phone of the topology at each position other than the central
+  // one.  That is (P+1)^(N-1) questions per state, a few thousand for
+  // triphones; wider contexts would need a walk over the tree instead.
+  if (n < 1 || p < 0 || p >= n)
+    LK_ERR << "TransitionModel: the tree has context width " << n
+           << " and central position " << p;
+  if (n > 3)
+    LK_ERR << "TransitionModel: context width " << n << " is not supported "
+           << "(at most 3, triphones)";
+  std::vector<int32> context_values(1, 0);
+  for (int32 phone : topo.GetPhones()) context_values.push_back(phone);
+  const int32 num_values = static_cast<int32>(context_values.size());
   for (int32 phone : topo.GetPhones()) {
     const HmmTopology::TopologyEntry &entry = topo.TopologyForPhone(phone);
     for (int32 s = 0; s + 1 < static_cast<int32>(entry.size()); ++s) {
-      int32 pdf;
-      if (!ctx_dep.Compute({phone}, entry[s].pdf_class, &pdf))
+      std::vector<int32> pdfs;
+      std::vector<int32> window(n, 0), digit(n, 0);
+      window[p] = phone;
+      while (true) {
+        for (int32 k = 0; k < n; ++k)
+          if (k != p) window[k] = context_values[digit[k]];
+        int32 pdf;
+        if (ctx_dep.Compute(window, entry[s].pdf_class, &pdf))
+          pdfs.push_back(pdf);
+        int32 k = 0;
+        for (; k < n; ++k) {
+          if (k == p) continue;
+          if (++digit[k] < num_values) break;
+          digit[k] = 0;
+        }
+        if (k == n) break;
+      }
+      std::sort(pdfs.begin(), pdfs.end());
+      pdfs.erase(std::unique(pdfs.begin(), pdfs.end()), pdfs.end());
+      if (pdfs.empty())
         LK_ERR << "TransitionModel: the tree has no pdf for phone " << phone
-               << ", pdf class " << entry[s].pdf_class;
-      tuples_.push_back({phone, s, pdf});
+               << ", pdf class " << entry[s].pdf_class << " in any context";
+      for (int32 pdf : pdfs) tuples_.push_back({phone, s, pdf});
     }
   }
   std::sort(tuples_.begin(), tuples_.end());

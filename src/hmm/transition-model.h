@@ -51,9 +51,9 @@ class TransitionModel {
   };
 
   TransitionModel() {}
-  /// Builds the model for a context-independent tree (ContextWidth 1):
-  /// one tuple per (phone, emitting hmm-state); probabilities from the
-  /// topology.
+  /// Builds the model for a tree of context width 1 to 3: one tuple per
+  /// (phone, emitting hmm-state, pdf) for every pdf the tree gives that
+  /// state in some context; probabilities from the topology.
   TransitionModel(const ContextDependency &ctx_dep, const HmmTopology &topo);
   /// Builds from explicit tuples (any order, duplicates removed).
   TransitionModel(const HmmTopology &topo, std::vector<Tuple> tuples);
