@@ -97,6 +97,7 @@ void ReadPhoneSets(const std::string &rxfilename,
 }
 
 AlignStatus AlignUtterance(const TransitionModel &trans_model,
+                           const ContextDependency &tree,
                            const AmDiagGmm &am, const Lexicon &lexicon,
                            const TrainingGraphOptions &graph_opts,
                            const AlignConfig &align_config,
@@ -106,8 +107,8 @@ AlignStatus AlignUtterance(const TransitionModel &trans_model,
                            bool *retried, std::string *message) {
   *retried = false;
   AlignGraph graph;
-  if (!BuildTrainingGraph(trans_model, lexicon, words, graph_opts, &graph,
-                          message))
+  if (!BuildTrainingGraph(trans_model, &tree, lexicon, words, graph_opts,
+                          &graph, message))
     return AlignStatus::kUnknownWord;
   int32 min_frames = graph.MinFrames();
   if (feats.rows() < min_frames || min_frames == 0) {

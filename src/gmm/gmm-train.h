@@ -46,10 +46,12 @@ void ReadPhoneSets(const std::string &rxfilename,
 
 enum class AlignStatus { kOk, kUnknownWord, kTooShort, kNoPath };
 
-/// Forced alignment of one utterance: builds the graph of `words`, checks
-/// it fits in the frames, and runs Viterbi with beam and retry beam.
-/// *message explains a failure; *retried is set if the retry beam was used.
+/// Forced alignment of one utterance: builds the graph of `words` with the
+/// pdfs `tree` gives each state in its phone context, checks it fits in
+/// the frames, and runs Viterbi with beam and retry beam.  *message
+/// explains a failure; *retried is set if the retry beam was used.
 AlignStatus AlignUtterance(const TransitionModel &trans_model,
+                           const ContextDependency &tree,
                            const AmDiagGmm &am, const Lexicon &lexicon,
                            const TrainingGraphOptions &graph_opts,
                            const AlignConfig &align_config,

@@ -46,6 +46,9 @@ int main(int argc, char *argv[]) {
     TransitionModel trans_model;
     AmDiagGmm am;
     ReadGmmModel(po.GetArg(2), &trans_model, &am);
+    if (tree.NumPdfs() != am.NumPdfs())
+      LK_ERR << "The tree " << po.GetArg(1) << " has " << tree.NumPdfs()
+             << " pdfs, the model " << am.NumPdfs();
     Lexicon lexicon;
     lexicon.Read(po.GetArg(3));
     SequentialBaseFloatMatrixReader feature_reader(po.GetArg(4));
@@ -62,7 +65,7 @@ int main(int argc, char *argv[]) {
       std::vector<int32> ali;
       std::string error;
       int32 num_frames = static_cast<int32>(feature_reader.Value().rows());
-      if (!EqualAlign(trans_model, lexicon, transcript_reader.Value(key),
+      if (!EqualAlign(trans_model, &tree, lexicon, transcript_reader.Value(key),
                       num_frames, silence_phone, &ali, &error)) {
         LK_WARN << "Skipping utterance " << key << ": " << error;
         ++num_err;

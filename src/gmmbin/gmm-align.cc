@@ -16,7 +16,9 @@ int main(int argc, char *argv[]) {
     const char *usage =
         "Forced alignment with a GMM-HMM: builds each utterance's graph from\n"
         "its transcript and the lexicon (optional silence between words),\n"
-        "then Viterbi with --beam and, on failure, --retry-beam.\n"
+        "each HMM state with the pdf the tree gives it in its phone context\n"
+        "(monophone or triphone trees), then Viterbi with --beam and, on\n"
+        "failure, --retry-beam.\n"
         "\n"
         "Usage: gmm-align [options] <tree-in> <model-in> <lexicon-in> "
         "<features-rspecifier> <transcriptions-rspecifier> "
@@ -78,7 +80,7 @@ int main(int argc, char *argv[]) {
       bool retried;
       std::string message;
       AlignStatus status = AlignUtterance(
-          trans_model, am, lexicon, graph_opts, align_config, acoustic_scale,
+          trans_model, tree, am, lexicon, graph_opts, align_config, acoustic_scale,
           feats, transcript_reader.Value(key), &ali, &score, &retried, &message);
       if (retried) {
         ++num_retried;

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "base/log.h"
 #include "util/kaldi-io.h"
@@ -150,7 +152,8 @@ void Closure(const PhoneGraph &g, const std::vector<std::vector<int32>> &out,
     if (g.arcs[a].phone == 0) Closure(g, out, g.arcs[a].to, w + g.arcs[a].weight, result);
 }
 
-// The transition-state of (phone, hmm_state); monophone models have one.
+// The transition-state of (phone, hmm_state) in a model where it has one
+// pdf (monophone models), for the builders called without a tree.
 int32 FindTransitionState(const TransitionModel &tm, int32 phone,
                           int32 hmm_state) {
   int32 found = -1;
@@ -159,51 +162,107 @@ int32 FindTransitionState(const TransitionModel &tm, int32 phone,
     if (t.phone == phone && t.hmm_state == hmm_state) {
       if (found != -1)
         LK_ERR << "Phone " << phone << " state " << hmm_state
-               << " has several pdfs: context-dependent graphs need the "
-               << "tree, which this graph builder does not use yet";
+               << " has several pdfs: context-dependent graphs need the tree";
       found = ts;
     }
   }
   return found;
 }
 
-struct PhoneHmmCache {
-  // Per phone: transition-state of each emitting state.
-  std::map<int32, std::vector<int32>> ts_of_phone;
+}  // namespace
+
+ContextStateLookup::ContextStateLookup(const TransitionModel &trans_model,
+                                       const ContextDependency *ctx_dep)
+    : tm_(trans_model), ctx_dep_(ctx_dep) {
+  if (!ctx_dep_) return;
+  const int32 n = ctx_dep_->ContextWidth(), p = ctx_dep_->CentralPosition();
+  left_ = p;
+  right_ = n - 1 - p;
+  // Wider windows would need the phone two positions away, which the
+  // phone-pair expansion of the graph does not track.
+  if (left_ > 1 || right_ > 1)
+    LK_ERR << "Training graphs support trees with at most one phone of "
+           << "context on each side; this tree has context width " << n
+           << " and central position " << p;
+}
+
+int32 ContextStateLookup::Get(int32 left, int32 phone, int32 hmm_state,
+                              int32 right, std::string *error) const {
+  if (!ctx_dep_) {
+    auto key = std::make_pair(phone, hmm_state);
+    auto it = mono_cache_.find(key);
+    if (it != mono_cache_.end()) return it->second;
+    int32 ts = FindTransitionState(tm_, phone, hmm_state);
+    if (ts < 0)
+      *error = "phone " + std::to_string(phone) + " state " +
+               std::to_string(hmm_state) + " is not in the transition model";
+    mono_cache_[key] = ts;
+    return ts;
+  }
+  const HmmTopology::TopologyEntry &entry =
+      tm_.GetTopo().TopologyForPhone(phone);
+  std::vector<int32> window;
+  if (left_) window.push_back(left);
+  window.push_back(phone);
+  if (right_) window.push_back(right);
+  int32 pdf;
+  if (!ctx_dep_->Compute(window, entry[hmm_state].pdf_class, &pdf)) {
+    std::ostringstream os;
+    os << "the tree has no pdf for phone " << phone << " pdf class "
+       << entry[hmm_state].pdf_class << " in context (";
+    for (size_t i = 0; i < window.size(); ++i) os << (i ? " " : "") << window[i];
+    os << ")";
+    *error = os.str();
+    return -1;
+  }
+  int32 ts = tm_.TupleToTransitionState(phone, hmm_state, pdf);
+  if (ts < 0)
+    *error = "the transition model has no state for phone " +
+             std::to_string(phone) + " hmm-state " + std::to_string(hmm_state) +
+             " with pdf " + std::to_string(pdf) +
+             " (the tree does not belong to the model)";
+  return ts;
+}
+
+namespace {
+
+// One copy of a phone arc: the contexts it stands for are lefts x rights
+// (a rectangle, so that any path entering from one of its left phones and
+// leaving to one of its right phones has the pdfs of its true context).
+struct PhoneCopy {
+  std::vector<int32> lefts, rights;  // sorted; empty when not used
+  std::vector<int32> ts;             // transition-state per emitting state
+  std::vector<int32> nodes;          // graph node per emitting state
 };
 
-bool Expand(const TransitionModel &tm, const PhoneGraph &g,
+bool Contains(const std::vector<int32> &v, int32 x) {
+  return std::binary_search(v.begin(), v.end(), x);
+}
+
+// Backward epsilon closure: junctions from which j is reached by epsilon
+// arcs alone (j included).
+void BackClosure(const PhoneGraph &g, const std::vector<std::vector<int32>> &in,
+                 int32 j, std::set<int32> *result) {
+  if (!result->insert(j).second) return;
+  for (int32 a : in[j])
+    if (g.arcs[a].phone == 0) BackClosure(g, in, g.arcs[a].from, result);
+}
+
+bool Expand(const ContextStateLookup &lookup, const PhoneGraph &g,
             const TrainingGraphOptions &opts, AlignGraph *graph,
             std::string *error) {
   *graph = AlignGraph();
+  const TransitionModel &tm = lookup.Model();
   const HmmTopology &topo = tm.GetTopo();
-  std::vector<std::vector<int32>> out(g.num_junctions);
-  for (size_t a = 0; a < g.arcs.size(); ++a) out[g.arcs[a].from].push_back(a);
-  // Nodes of each phone arc.
-  std::vector<std::vector<int32>> nodes_of_arc(g.arcs.size());
-  std::vector<std::vector<int32>> ts_of_arc(g.arcs.size());
-  for (size_t a = 0; a < g.arcs.size(); ++a) {
-    int32 phone = g.arcs[a].phone;
-    if (phone == 0) continue;
-    if (!topo.IsPhone(phone)) {
-      *error = "phone " + std::to_string(phone) + " has no HMM topology";
-      return false;
-    }
-    const HmmTopology::TopologyEntry &entry = topo.TopologyForPhone(phone);
-    for (int32 s = 0; s + 1 < static_cast<int32>(entry.size()); ++s) {
-      int32 ts = FindTransitionState(tm, phone, s);
-      if (ts < 0) {
-        *error = "phone " + std::to_string(phone) + " state " +
-                 std::to_string(s) + " is not in the transition model";
-        return false;
-      }
-      ts_of_arc[a].push_back(ts);
-      nodes_of_arc[a].push_back(graph->AddNode(tm.TransitionStateToTuple(ts).pdf));
-    }
+  const int32 num_arcs = static_cast<int32>(g.arcs.size());
+  std::vector<std::vector<int32>> out(g.num_junctions), in(g.num_junctions);
+  for (int32 a = 0; a < num_arcs; ++a) {
+    out[g.arcs[a].from].push_back(a);
+    in[g.arcs[a].to].push_back(a);
   }
-  // Destinations reachable from junction j: (node, weight) and the final
-  // weight (if the final junction is reachable).
-  auto successors = [&](int32 j, std::vector<std::pair<int32, float>> *dests,
+  // Phone arcs reachable from junction j through epsilons, with the
+  // log weight of the epsilon paths, and the weight of reaching the end.
+  auto successors = [&](int32 j, std::vector<std::pair<int32, double>> *dests,
                         double *final_w) {
     std::map<int32, double> closure;
     Closure(g, out, j, 0.0, &closure);
@@ -213,45 +272,173 @@ bool Expand(const TransitionModel &tm, const PhoneGraph &g,
       if (c.first == g.final_junction) *final_w = LogAdd(*final_w, c.second);
       for (int32 a : out[c.first])
         if (g.arcs[a].phone != 0)
-          dests->emplace_back(nodes_of_arc[a][0],
-                              static_cast<float>(c.second + g.arcs[a].weight));
+          dests->emplace_back(a, c.second + g.arcs[a].weight);
     }
   };
-  std::vector<std::pair<int32, float>> dests;
-  double final_w;
-  successors(0, &graph->start, &final_w);
-  for (size_t a = 0; a < g.arcs.size(); ++a) {
+  // The neighbouring phones of each phone arc (0: the utterance edge).
+  const bool use_left = lookup.LeftContext() > 0,
+             use_right = lookup.RightContext() > 0;
+  std::vector<std::vector<std::pair<int32, double>>> succ(num_arcs);
+  std::vector<double> succ_final(num_arcs);
+  std::vector<std::vector<PhoneCopy>> copies(num_arcs);
+  std::unordered_map<int32, int32> pdf_col;
+  auto add_node = [&](int32 pdf) {
+    auto it = pdf_col.find(pdf);
+    int32 col;
+    if (it == pdf_col.end()) {
+      col = static_cast<int32>(graph->pdfs.size());
+      pdf_col[pdf] = col;
+      graph->pdfs.push_back(pdf);
+    } else {
+      col = it->second;
+    }
+    graph->node_col.push_back(col);
+    graph->arcs.emplace_back();
+    return graph->NumNodes() - 1;
+  };
+  int64 num_contexts = 0;
+  for (int32 a = 0; a < num_arcs; ++a) {
     int32 phone = g.arcs[a].phone;
     if (phone == 0) continue;
-    const HmmTopology::TopologyEntry &entry = topo.TopologyForPhone(phone);
-    int32 final_state = static_cast<int32>(entry.size()) - 1;
-    successors(g.arcs[a].to, &dests, &final_w);
-    for (int32 s = 0; s < final_state; ++s) {
-      int32 ts = ts_of_arc[a][s], node = nodes_of_arc[a][s];
-      float self_lp = tm.GetSelfLoopLogProb(ts);
-      double log_not_self =
-          std::isinf(self_lp) ? 0.0 : std::log1p(-std::exp(static_cast<double>(self_lp)));
-      for (int32 i = 0; i < tm.NumTransitionIndices(ts); ++i) {
-        int32 tid = tm.PairToTransitionId(ts, i);
-        int32 dest = tm.TransitionIdToDestState(tid);
-        float w;
-        if (dest == s)
-          w = opts.self_loop_scale * self_lp;
-        else
-          w = static_cast<float>(
-              opts.transition_scale * tm.GetTransitionLogProbIgnoringSelfLoops(tid) +
-              opts.self_loop_scale * log_not_self);
-        if (dest != final_state) {
-          graph->arcs[node].push_back({nodes_of_arc[a][dest], tid, w});
-        } else {
-          for (const auto &d : dests)
-            graph->arcs[node].push_back({d.first, tid, w + d.second});
-          if (!std::isinf(final_w))
-            graph->arcs[node].push_back(
-                {AlignGraph::kFinal, tid, static_cast<float>(w + final_w)});
+    if (!topo.IsPhone(phone)) {
+      *error = "phone " + std::to_string(phone) + " has no HMM topology";
+      return false;
+    }
+    successors(g.arcs[a].to, &succ[a], &succ_final[a]);
+    std::vector<int32> lefts(1, 0), rights(1, 0);
+    if (use_left) {
+      std::set<int32> back, ls;
+      BackClosure(g, in, g.arcs[a].from, &back);
+      for (int32 j : back) {
+        if (j == 0) ls.insert(0);
+        for (int32 b : in[j])
+          if (g.arcs[b].phone != 0) ls.insert(g.arcs[b].phone);
+      }
+      lefts.assign(ls.begin(), ls.end());
+    }
+    if (use_right) {
+      std::set<int32> rs;
+      if (!std::isinf(succ_final[a])) rs.insert(0);
+      for (const auto &d : succ[a]) rs.insert(g.arcs[d.first].phone);
+      rights.assign(rs.begin(), rs.end());
+    }
+    const int32 num_states =
+        static_cast<int32>(topo.TopologyForPhone(phone).size()) - 1;
+    // Transition-state sequence of every context, interned.
+    std::map<std::vector<int32>, int32> seq_id;
+    std::vector<std::vector<int32>> seqs;
+    std::vector<std::vector<int32>> table(lefts.size(),
+                                          std::vector<int32>(rights.size()));
+    for (size_t li = 0; li < lefts.size(); ++li)
+      for (size_t ri = 0; ri < rights.size(); ++ri) {
+        std::vector<int32> seq(num_states);
+        for (int32 s = 0; s < num_states; ++s) {
+          seq[s] = lookup.Get(lefts[li], phone, s, rights[ri], error);
+          if (seq[s] < 0) return false;
+        }
+        auto ins = seq_id.emplace(seq, static_cast<int32>(seqs.size()));
+        if (ins.second) seqs.push_back(seq);
+        table[li][ri] = ins.first->second;
+        ++num_contexts;
+      }
+    // Left phones with the same row of sequences share copies; within such
+    // a group, right phones with the same sequence share one copy.
+    std::map<std::vector<int32>, std::vector<int32>> groups;
+    std::vector<const std::vector<int32> *> group_order;
+    for (size_t li = 0; li < lefts.size(); ++li) {
+      auto ins = groups.emplace(table[li], std::vector<int32>());
+      if (ins.second) group_order.push_back(&ins.first->first);
+      ins.first->second.push_back(lefts[li]);
+    }
+    for (const std::vector<int32> *row : group_order) {
+      const std::vector<int32> &group_lefts = groups[*row];
+      std::vector<int32> copy_of_seq(seqs.size(), -1);
+      for (size_t ri = 0; ri < rights.size(); ++ri) {
+        int32 id = (*row)[ri];
+        if (copy_of_seq[id] < 0) {
+          copy_of_seq[id] = static_cast<int32>(copies[a].size());
+          PhoneCopy c;
+          if (use_left) c.lefts = group_lefts;
+          c.ts = seqs[id];
+          copies[a].push_back(std::move(c));
+        }
+        if (use_right) copies[a][copy_of_seq[id]].rights.push_back(rights[ri]);
+      }
+    }
+    for (PhoneCopy &c : copies[a])
+      for (int32 s = 0; s < num_states; ++s)
+        c.nodes.push_back(add_node(tm.TransitionStateToTuple(c.ts[s]).pdf));
+  }
+  // Arcs into the copies of phone arc b after phone `prev` (0: the start)
+  // with weight w, for copy c of the previous arc (null at the start).
+  auto link = [&](const PhoneCopy *from, int32 prev, int32 b, double w,
+                  std::vector<std::pair<int32, float>> *dests) {
+    if (use_right && from && !Contains(from->rights, g.arcs[b].phone)) return;
+    for (const PhoneCopy &c : copies[b])
+      if (!use_left || Contains(c.lefts, prev))
+        dests->emplace_back(c.nodes[0], static_cast<float>(w));
+  };
+  {
+    std::vector<std::pair<int32, double>> start;
+    double final_w;
+    successors(0, &start, &final_w);
+    for (const auto &d : start) link(nullptr, 0, d.first, d.second, &graph->start);
+  }
+  std::vector<std::pair<int32, float>> dests;
+  for (int32 a = 0; a < num_arcs; ++a) {
+    int32 phone = g.arcs[a].phone;
+    if (phone == 0) continue;
+    const int32 final_state =
+        static_cast<int32>(topo.TopologyForPhone(phone).size()) - 1;
+    for (const PhoneCopy &c : copies[a]) {
+      dests.clear();
+      for (const auto &d : succ[a]) link(&c, phone, d.first, d.second, &dests);
+      bool to_final = !std::isinf(succ_final[a]) &&
+                      (!use_right || Contains(c.rights, 0));
+      for (int32 s = 0; s < final_state; ++s) {
+        int32 ts = c.ts[s], node = c.nodes[s];
+        float self_lp = tm.GetSelfLoopLogProb(ts);
+        double log_not_self =
+            std::isinf(self_lp)
+                ? 0.0
+                : std::log1p(-std::exp(static_cast<double>(self_lp)));
+        for (int32 i = 0; i < tm.NumTransitionIndices(ts); ++i) {
+          int32 tid = tm.PairToTransitionId(ts, i);
+          int32 dest = tm.TransitionIdToDestState(tid);
+          float w;
+          if (dest == s)
+            w = opts.self_loop_scale * self_lp;
+          else
+            w = static_cast<float>(
+                opts.transition_scale *
+                    tm.GetTransitionLogProbIgnoringSelfLoops(tid) +
+                opts.self_loop_scale * log_not_self);
+          if (dest != final_state) {
+            graph->arcs[node].push_back({c.nodes[dest], tid, w});
+          } else {
+            for (const auto &d : dests)
+              graph->arcs[node].push_back({d.first, tid, w + d.second});
+            if (to_final)
+              graph->arcs[node].push_back(
+                  {AlignGraph::kFinal, tid,
+                   static_cast<float>(w + succ_final[a])});
+          }
         }
       }
     }
+  }
+  if (GetVerboseLevel() >= 2) {
+    int64 num_graph_arcs = 0, num_phone_arcs = 0, num_copies = 0;
+    for (const auto &v : graph->arcs) num_graph_arcs += v.size();
+    for (int32 a = 0; a < num_arcs; ++a)
+      if (g.arcs[a].phone != 0) {
+        ++num_phone_arcs;
+        num_copies += copies[a].size();
+      }
+    LK_VLOG(2) << "Graph: " << num_phone_arcs << " phone arcs, "
+               << num_contexts << " contexts in " << num_copies
+               << " copies; " << graph->NumNodes() << " nodes, "
+               << num_graph_arcs << " arcs, " << graph->pdfs.size() << " pdfs";
   }
   return true;
 }
@@ -286,6 +473,7 @@ void AddPhoneChain(PhoneGraph *g, int32 from, int32 to,
 }  // namespace
 
 bool BuildTrainingGraph(const TransitionModel &trans_model,
+                        const ContextDependency *ctx_dep,
                         const Lexicon &lexicon,
                         const std::vector<int32> &words,
                         const TrainingGraphOptions &opts, AlignGraph *graph,
@@ -303,10 +491,21 @@ bool BuildTrainingGraph(const TransitionModel &trans_model,
     cur = AddOptionalSilence(&g, end, opts);
   }
   g.final_junction = cur;
-  return Expand(trans_model, g, opts, graph, error);
+  ContextStateLookup lookup(trans_model, ctx_dep);
+  return Expand(lookup, g, opts, graph, error);
+}
+
+bool BuildTrainingGraph(const TransitionModel &trans_model,
+                        const Lexicon &lexicon,
+                        const std::vector<int32> &words,
+                        const TrainingGraphOptions &opts, AlignGraph *graph,
+                        std::string *error) {
+  return BuildTrainingGraph(trans_model, nullptr, lexicon, words, opts, graph,
+                            error);
 }
 
 void BuildLinearPhoneGraph(const TransitionModel &trans_model,
+                           const ContextDependency *ctx_dep,
                            const std::vector<int32> &phones,
                            const TrainingGraphOptions &opts,
                            AlignGraph *graph) {
@@ -315,15 +514,32 @@ void BuildLinearPhoneGraph(const TransitionModel &trans_model,
   AddPhoneChain(&g, 0, end, phones);
   g.final_junction = end;
   std::string error;
-  if (!Expand(trans_model, g, opts, graph, &error))
+  ContextStateLookup lookup(trans_model, ctx_dep);
+  if (!Expand(lookup, g, opts, graph, &error))
     LK_ERR << "BuildLinearPhoneGraph: " << error;
+}
+
+void BuildLinearPhoneGraph(const TransitionModel &trans_model,
+                           const std::vector<int32> &phones,
+                           const TrainingGraphOptions &opts,
+                           AlignGraph *graph) {
+  BuildLinearPhoneGraph(trans_model, nullptr, phones, opts, graph);
 }
 
 bool EqualAlign(const TransitionModel &tm, const Lexicon &lexicon,
                 const std::vector<int32> &words, int32 num_frames,
                 int32 silence_phone, std::vector<int32> *alignment,
                 std::string *error) {
+  return EqualAlign(tm, nullptr, lexicon, words, num_frames, silence_phone,
+                    alignment, error);
+}
+
+bool EqualAlign(const TransitionModel &tm, const ContextDependency *ctx_dep,
+                const Lexicon &lexicon, const std::vector<int32> &words,
+                int32 num_frames, int32 silence_phone,
+                std::vector<int32> *alignment, std::string *error) {
   alignment->clear();
+  ContextStateLookup lookup(tm, ctx_dep);
   const HmmTopology &topo = tm.GetTopo();
   // The state path: (transition-state, self-loop tid, tid to the next state).
   struct Step {
@@ -356,7 +572,10 @@ bool EqualAlign(const TransitionModel &tm, const Lexicon &lexicon,
     }
   }
   {
-    for (int32 phone : phones) {
+    for (size_t k_phone = 0; k_phone < phones.size(); ++k_phone) {
+      const int32 phone = phones[k_phone];
+      const int32 left = k_phone > 0 ? phones[k_phone - 1] : 0;
+      const int32 right = k_phone + 1 < phones.size() ? phones[k_phone + 1] : 0;
       if (!topo.IsPhone(phone)) {
         *error = "phone " + std::to_string(phone) + " has no HMM topology";
         return false;
@@ -393,12 +612,8 @@ bool EqualAlign(const TransitionModel &tm, const Lexicon &lexicon,
       for (size_t k = 0; k < states.size(); ++k) {
         int32 s = states[k];
         int32 dest = (k + 1 < states.size()) ? states[k + 1] : n - 1;
-        int32 ts = FindTransitionState(tm, phone, s);
-        if (ts < 0) {
-          *error = "phone " + std::to_string(phone) + " state " +
-                   std::to_string(s) + " is not in the transition model";
-          return false;
-        }
+        int32 ts = lookup.Get(left, phone, s, right, error);
+        if (ts < 0) return false;
         Step step{tm.SelfLoopOf(ts), 0};
         for (int32 i = 0; i < tm.NumTransitionIndices(ts); ++i) {
           int32 tid = tm.PairToTransitionId(ts, i);

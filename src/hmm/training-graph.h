@@ -19,6 +19,7 @@
 
 #include "base/types.h"
 #include "hmm/transition-model.h"
+#include "tree/context-dep.h"
 #include "util/options-itf.h"
 
 namespace lipkit {
@@ -69,10 +70,50 @@ struct AlignGraph {
   int32 AddNode(int32 pdf);
 };
 
+/// The transition-state of an HMM state in its phone context: the pdf is
+/// ctx_dep.Compute(window, pdf_class) with the window (left, phone, right)
+/// cut to the tree's context (0 = no phone, at the utterance edges).
+/// Without a tree (null), the model itself must give each (phone,
+/// hmm-state) one pdf, as a monophone model does.  Trees with more than
+/// one phone of context on either side are rejected (LK_ERR).
+class ContextStateLookup {
+ public:
+  ContextStateLookup(const TransitionModel &trans_model,
+                     const ContextDependency *ctx_dep);
+  /// Phones of context used on each side (0 or 1).
+  int32 LeftContext() const { return left_; }
+  int32 RightContext() const { return right_; }
+  /// -1 with *error set if the tree has no answer or the model no such
+  /// transition-state.
+  int32 Get(int32 left, int32 phone, int32 hmm_state, int32 right,
+            std::string *error) const;
+  const TransitionModel &Model() const { return tm_; }
+
+ private:
+  const TransitionModel &tm_;
+  const ContextDependency *ctx_dep_;
+  int32 left_ = 0, right_ = 0;
+  mutable std::map<std::pair<int32, int32>, int32> mono_cache_;
+};
+
 /// Builds the graph of `words` (word ids): each word by any of its
 /// pronunciations, optional silence (with probability sil_prob) before the
-/// first word, between words and after the last.  Returns false with
-/// *error set if a word has no pronunciation or a phone no topology.
+/// first word, between words and after the last.  Each HMM state takes the
+/// pdf that `ctx_dep` gives it in its context along the path (the
+/// neighbouring phones, the optional silence when taken, 0 at the ends):
+/// a phone-level graph is built first, then each phone arc is expanded
+/// into one copy per set of contexts with the same pdfs (left phones x
+/// right phones), linked only to the copies of its neighbours that agree
+/// with it.  With a monophone tree every phone has one copy.  `ctx_dep`
+/// may be null for a monophone model.  Returns false with *error set if a
+/// word has no pronunciation, a phone no topology, or the tree no pdf.
+bool BuildTrainingGraph(const TransitionModel &trans_model,
+                        const ContextDependency *ctx_dep,
+                        const Lexicon &lexicon,
+                        const std::vector<int32> &words,
+                        const TrainingGraphOptions &opts, AlignGraph *graph,
+                        std::string *error);
+/// The same for a monophone model (no tree).
 bool BuildTrainingGraph(const TransitionModel &trans_model,
                         const Lexicon &lexicon,
                         const std::vector<int32> &words,
@@ -80,7 +121,12 @@ bool BuildTrainingGraph(const TransitionModel &trans_model,
                         std::string *error);
 
 /// Builds the graph of a phone sequence with no alternatives (for tests and
-/// for equal alignment).
+/// for equal alignment); throws on error.
+void BuildLinearPhoneGraph(const TransitionModel &trans_model,
+                           const ContextDependency *ctx_dep,
+                           const std::vector<int32> &phones,
+                           const TrainingGraphOptions &opts,
+                           AlignGraph *graph);
 void BuildLinearPhoneGraph(const TransitionModel &trans_model,
                            const std::vector<int32> &phones,
                            const TrainingGraphOptions &opts,
@@ -92,7 +138,13 @@ void BuildLinearPhoneGraph(const TransitionModel &trans_model,
 /// its states 0, 1, ..., n-1 when the topology allows it (else its shortest
 /// path), frames shared as equally as possible between the states.  False
 /// with *error set if a word is unknown or there are fewer frames than
-/// states.
+/// states.  Pdfs come from `ctx_dep` in each phone's context (null: a
+/// monophone model).
+bool EqualAlign(const TransitionModel &trans_model,
+                const ContextDependency *ctx_dep, const Lexicon &lexicon,
+                const std::vector<int32> &words, int32 num_frames,
+                int32 silence_phone, std::vector<int32> *alignment,
+                std::string *error);
 bool EqualAlign(const TransitionModel &trans_model, const Lexicon &lexicon,
                 const std::vector<int32> &words, int32 num_frames,
                 int32 silence_phone, std::vector<int32> *alignment,
