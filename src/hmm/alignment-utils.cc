@@ -46,6 +46,110 @@ bool AlignmentToPhones(const TransitionModel &tm, const std::vector<int32> &ali,
   return ok;
 }
 
+bool SameTopologyStructure(const HmmTopology &a, const HmmTopology &b,
+                           std::string *why) {
+  if (a.GetPhones() != b.GetPhones()) {
+    *why = "the phone sets differ (" + std::to_string(a.GetPhones().size()) +
+           " and " + std::to_string(b.GetPhones().size()) + " phones)";
+    return false;
+  }
+  for (int32 phone : a.GetPhones()) {
+    const HmmTopology::TopologyEntry &ea = a.TopologyForPhone(phone),
+                                     &eb = b.TopologyForPhone(phone);
+    std::string what;
+    if (ea.size() != eb.size()) {
+      what = std::to_string(ea.size()) + " and " + std::to_string(eb.size()) +
+             " states";
+    } else {
+      for (size_t s = 0; s < ea.size() && what.empty(); ++s) {
+        if (ea[s].pdf_class != eb[s].pdf_class) {
+          what = "state " + std::to_string(s) + " has pdf classes " +
+                 std::to_string(ea[s].pdf_class) + " and " +
+                 std::to_string(eb[s].pdf_class);
+          break;
+        }
+        bool same = ea[s].transitions.size() == eb[s].transitions.size();
+        for (size_t i = 0; same && i < ea[s].transitions.size(); ++i)
+          same = ea[s].transitions[i].first == eb[s].transitions[i].first;
+        if (!same) what = "state " + std::to_string(s) + " has other transitions";
+      }
+    }
+    if (!what.empty()) {
+      *why = "phone " + std::to_string(phone) + ": " + what;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ConvertAlignment(const TransitionModel &old_tm,
+                      const TransitionModel &new_tm,
+                      const ContextDependency &new_tree,
+                      const std::vector<int32> &old_alignment,
+                      std::vector<int32> *new_alignment, std::string *error) {
+  new_alignment->clear();
+  if (!CheckAlignment(old_tm, old_alignment, error)) return false;
+  std::vector<std::vector<int32>> split;
+  if (!SplitToPhones(old_tm, old_alignment, &split)) {
+    size_t done = 0;
+    for (size_t i = 0; i + 1 < split.size(); ++i) done += split[i].size();
+    *error = "the alignment does not split into whole phones (after " +
+             std::to_string(split.empty() ? 0 : split.size() - 1) +
+             " phones, at frame " + std::to_string(done) + ")";
+    return false;
+  }
+  const int32 n = new_tree.ContextWidth(), p = new_tree.CentralPosition();
+  const int32 num_phones = static_cast<int32>(split.size());
+  std::vector<int32> phones(num_phones);
+  for (int32 i = 0; i < num_phones; ++i)
+    phones[i] = old_tm.TransitionIdToPhone(split[i][0]);
+  const HmmTopology &topo = new_tm.GetTopo();
+  std::vector<int32> window(n);
+  new_alignment->reserve(old_alignment.size());
+  for (int32 i = 0; i < num_phones; ++i) {
+    for (int32 k = 0; k < n; ++k) {
+      int32 j = i + k - p;
+      window[k] = (j >= 0 && j < num_phones) ? phones[j] : 0;
+    }
+    const int32 phone = phones[i];
+    if (!topo.IsPhone(phone)) {
+      *error = "phone " + std::to_string(phone) +
+               " is not in the new model's topology";
+      return false;
+    }
+    const HmmTopology::TopologyEntry &entry = topo.TopologyForPhone(phone);
+    for (int32 tid : split[i]) {
+      int32 hmm_state = old_tm.TransitionIdToHmmState(tid);
+      int32 index = old_tm.TransitionIdToTransitionIndex(tid);
+      if (hmm_state + 1 >= static_cast<int32>(entry.size())) {
+        *error = "phone " + std::to_string(phone) + " has no hmm-state " +
+                 std::to_string(hmm_state) + " in the new topology";
+        return false;
+      }
+      int32 pdf;
+      if (!new_tree.Compute(window, entry[hmm_state].pdf_class, &pdf)) {
+        std::ostringstream os;
+        os << "the new tree has no pdf for phone " << phone << " pdf class "
+           << entry[hmm_state].pdf_class << " in context (";
+        for (int32 k = 0; k < n; ++k) os << (k ? " " : "") << window[k];
+        os << ")";
+        *error = os.str();
+        return false;
+      }
+      int32 ts = new_tm.TupleToTransitionState(phone, hmm_state, pdf);
+      if (ts < 0 || index >= new_tm.NumTransitionIndices(ts)) {
+        *error = "the new model has no transition-state for phone " +
+                 std::to_string(phone) + " hmm-state " +
+                 std::to_string(hmm_state) + " pdf " + std::to_string(pdf) +
+                 " (is the tree the new model's?)";
+        return false;
+      }
+      new_alignment->push_back(new_tm.PairToTransitionId(ts, index));
+    }
+  }
+  return true;
+}
+
 namespace {
 bool IsIntegerRate(double r) {
   return r >= 1.0 && r <= 1.0e7 && r == std::floor(r);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hmm/transition-model.h"
+#include "tree/context-dep.h"
 
 namespace lipkit {
 
@@ -28,6 +29,28 @@ bool CheckAlignment(const TransitionModel &tm, const std::vector<int32> &ali,
 /// instance (SplitToPhones).  False if the alignment is not whole phones.
 bool AlignmentToPhones(const TransitionModel &tm, const std::vector<int32> &ali,
                        std::vector<std::pair<int32, int32>> *phone_lengths);
+
+/// True if the two topologies have the same phones and, per phone, the
+/// same states, pdf classes and transition destinations (probabilities
+/// may differ: they are re-estimated).  Otherwise *why names the first
+/// difference.
+bool SameTopologyStructure(const HmmTopology &a, const HmmTopology &b,
+                           std::string *why);
+
+/// Kaldi's ConvertAlignment: the same phones and the same frames per HMM
+/// state and transition, in the new model.  Each frame's transition-id is
+/// replaced by the new model's transition-id of (phone, hmm-state, the pdf
+/// `new_tree` gives the state in the phone's context along the alignment
+/// (0 at the utterance edges), transition index).  The topologies must
+/// have the same structure (SameTopologyStructure; the caller checks).
+/// False with *error set if the old alignment has values that are not
+/// transition-ids, does not split into whole phones, or the new tree or
+/// model lacks a pdf or transition-state.
+bool ConvertAlignment(const TransitionModel &old_tm,
+                      const TransitionModel &new_tm,
+                      const ContextDependency &new_tree,
+                      const std::vector<int32> &old_alignment,
+                      std::vector<int32> *new_alignment, std::string *error);
 
 /// Resamples any per-frame sequence from in_rate to out_rate frames per
 /// second.  Frame i of a sequence at rate r covers [i/r, (i+1)/r); output
