@@ -113,6 +113,34 @@ void AmDiagGmm::SplitByCount(const VectorD &state_occs, int32 target_components,
     gmms_[p].Split(targets[p], perturb_factor, rng);
 }
 
+void AmDiagGmm::MergeByCount(const VectorD &state_occs,
+                             int32 target_components, float power,
+                             float min_count) {
+  if (state_occs.size() != NumPdfs())
+    LK_ERR << "MergeByCount: " << state_occs.size() << " occupancies for "
+           << NumPdfs() << " pdfs";
+  // Targets allocated from one Gaussian per pdf, as Kaldi's
+  // GetSplitTargets does, so that the total is the requested one.
+  std::vector<int32> targets(NumPdfs(), 1);
+  int32 total = NumPdfs();
+  typedef std::pair<double, int32> Item;
+  std::priority_queue<Item> queue;
+  auto key = [&](int32 p) {
+    return std::pow(std::max(state_occs[p], 0.0), power) / targets[p];
+  };
+  for (int32 p = 0; p < NumPdfs(); ++p) queue.push({key(p), p});
+  while (total < target_components && !queue.empty()) {
+    int32 p = queue.top().second;
+    queue.pop();
+    if (state_occs[p] / (targets[p] + 1) < min_count) continue;
+    ++targets[p];
+    ++total;
+    queue.push({key(p), p});
+  }
+  for (int32 p = 0; p < NumPdfs(); ++p)
+    if (gmms_[p].NumGauss() > targets[p]) gmms_[p].Merge(targets[p]);
+}
+
 void AmDiagGmm::Write(std::ostream &os, bool binary) const {
   WriteToken(os, binary, "<DIMENSION>");
   WriteBasicType(os, binary, Dim());

@@ -39,6 +39,13 @@ class AmDiagGmm {
                     float perturb_factor, float power, float min_count,
                     std::mt19937 *rng);
 
+  /// Kaldi's MergeByCount: targets proportional to occupancy^power (from
+  /// one per pdf, at most occupancy / min_count, at least 1), total
+  /// `target_components`; each pdf with more Gaussians than its target is
+  /// merged down to it (DiagGmm::Merge).
+  void MergeByCount(const VectorD &state_occs, int32 target_components,
+                    float power, float min_count);
+
   void Read(std::istream &is, bool binary);
   void Write(std::ostream &os, bool binary) const;
 

@@ -185,3 +185,106 @@ TEST(AccumAmDiagGmm, RoundTripAndAdd) {
 
 }  // namespace
 }  // namespace lipkit
+
+namespace lipkit {
+namespace {
+
+// A model of 6 pdfs, 1 Gaussian each, fitted to data with 4 clusters per
+// pdf; occupancies from 50 to 5000 frames.
+struct MixupSetup {
+  AmDiagGmm am;
+  VectorD occs;
+  std::vector<MatrixF> data;
+};
+
+MixupSetup MakeMixupSetup() {
+  MixupSetup s;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int32 num_pdfs = 6, dim = 3;
+  s.am.Init(num_pdfs, VectorD::Zero(dim), VectorD::Ones(dim));
+  s.occs.resize(num_pdfs);
+  for (int32 p = 0; p < num_pdfs; ++p) {
+    int32 n = p == 0 ? 50 : 1000 * p;
+    MatrixF x(n, dim);
+    for (int32 t = 0; t < n; ++t)
+      for (int32 i = 0; i < dim; ++i)
+        x(t, i) = static_cast<float>(4.0 * (t % 4) - 6.0 + g(rng) + p);
+    VectorD mean = x.cast<double>().colwise().mean().transpose();
+    VectorD var = (x.cast<double>().rowwise() - mean.transpose())
+                      .array().square().colwise().mean().transpose();
+    DiagGmm gmm(1, dim);
+    gmm.SetParams(VectorD::Ones(1), mean.transpose(), var.transpose());
+    s.am.GetPdf(p) = gmm;
+    s.occs[p] = n;
+    s.data.push_back(x);
+  }
+  return s;
+}
+
+double TotalLogLike(const AmDiagGmm &am, const std::vector<MatrixF> &data) {
+  double total = 0.0;
+  for (size_t p = 0; p < data.size(); ++p) {
+    VectorF ll;
+    am.GetPdf(static_cast<int32>(p)).LogLikelihood(data[p], &ll);
+    for (Eigen::Index t = 0; t < ll.size(); ++t) total += ll[t];
+  }
+  return total;
+}
+
+TEST(AmDiagGmm, MixUpReachesTargetAndEmImproves) {
+  MixupSetup s = MakeMixupSetup();
+  std::mt19937 rng(1);
+  double before = TotalLogLike(s.am, s.data);
+  s.am.SplitByCount(s.occs, 20, 0.01f, 0.2f, 20.0f, &rng);
+  EXPECT_EQ(s.am.NumGauss(), 20);
+  // pdf 0 (50 frames) can hold at most 2 Gaussians of 20 frames.
+  EXPECT_LE(s.am.GetPdf(0).NumGauss(), 2);
+  double after = TotalLogLike(s.am, s.data);
+  ASSERT_TRUE(std::isfinite(after));
+  // Splitting alone changes the likelihood little (perturbation 0.01 sd):
+  // within 0.1% of the frames' total.
+  EXPECT_NEAR(after, before, 1e-3 * std::fabs(before));
+  for (int32 p = 0; p < s.am.NumPdfs(); ++p)
+    EXPECT_NEAR(s.am.GetPdf(p).weights().cast<double>().sum(), 1.0, 1e-5);
+  // Five EM iterations on the split model gain over the single Gaussians.
+  MleDiagGmmOptions opts;
+  for (int iter = 0; iter < 5; ++iter)
+    for (int32 p = 0; p < s.am.NumPdfs(); ++p) {
+      AccumDiagGmm acc(s.am.GetPdf(p).NumGauss(), 3);
+      acc.AccumulateFromGmm(s.am.GetPdf(p), s.data[p], nullptr);
+      double objf, count;
+      int32 floored, removed;
+      MleDiagGmmUpdate(opts, acc, &s.am.GetPdf(p), &objf, &count, &floored, &removed);
+    }
+  EXPECT_GT(TotalLogLike(s.am, s.data), before + 0.1 * s.occs.sum());
+}
+
+TEST(AmDiagGmm, MixDownReachesTargetAndKeepsMoments) {
+  MixupSetup s = MakeMixupSetup();
+  std::mt19937 rng(2);
+  s.am.SplitByCount(s.occs, 30, 0.5f, 0.2f, 20.0f, &rng);
+  ASSERT_EQ(s.am.NumGauss(), 30);
+  MatrixD means_before;
+  s.am.GetPdf(5).GetMeans(&means_before);
+  VectorD w_before = s.am.GetPdf(5).weights().cast<double>();
+  VectorD mean_before = means_before.transpose() * w_before;
+  s.am.MergeByCount(s.occs, 12, 0.2f, 20.0f);
+  EXPECT_EQ(s.am.NumGauss(), 12);
+  ASSERT_TRUE(std::isfinite(TotalLogLike(s.am, s.data)));
+  // Merging keeps each pdf's overall mean (first moments add up), 1e-5.
+  MatrixD means_after;
+  s.am.GetPdf(5).GetMeans(&means_after);
+  VectorD mean_after = means_after.transpose() * s.am.GetPdf(5).weights().cast<double>();
+  EXPECT_LT((mean_after - mean_before).cwiseAbs().maxCoeff(), 1e-5);
+  // Merging a GMM into one Gaussian gives the moment-matched Gaussian.
+  DiagGmm one = s.am.GetPdf(5);
+  one.Merge(1);
+  MatrixD m1;
+  one.GetMeans(&m1);
+  EXPECT_LT((m1.row(0).transpose() - mean_before).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_NEAR(one.weights()[0], 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace lipkit

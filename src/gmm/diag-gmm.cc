@@ -131,6 +131,64 @@ void DiagGmm::Split(int32 target, float perturb_factor, std::mt19937 *rng) {
   SetParams(w, means, vars);
 }
 
+void DiagGmm::Merge(int32 target) {
+  if (target < 1) LK_ERR << "DiagGmm::Merge: target " << target << " < 1";
+  if (target >= NumGauss()) return;
+  MatrixD means, vars;
+  GetMeans(&means);
+  GetVars(&vars);
+  VectorD w = weights_.cast<double>();
+  const int32 d = Dim();
+  std::vector<bool> alive(NumGauss(), true);
+  VectorD logdet(NumGauss());
+  for (int32 m = 0; m < NumGauss(); ++m) logdet[m] = vars.row(m).array().log().sum();
+  // The merge of i and j, and its likelihood loss.
+  auto merged = [&](int32 i, int32 j, Eigen::RowVectorXd *mean,
+                    Eigen::RowVectorXd *var) {
+    double wi = w[i], wj = w[j], ws = wi + wj;
+    *mean = (wi * means.row(i) + wj * means.row(j)) / ws;
+    Eigen::RowVectorXd second =
+        (wi * (vars.row(i) + means.row(i).cwiseAbs2()) +
+         wj * (vars.row(j) + means.row(j).cwiseAbs2())) / ws;
+    *var = (second - mean->cwiseAbs2()).cwiseMax(1.0e-10);
+    return 0.5 * (ws * var->array().log().sum() - wi * logdet[i] - wj * logdet[j]);
+  };
+  Eigen::RowVectorXd mean(d), var(d);
+  for (int32 n = NumGauss(); n > target; --n) {
+    double best = std::numeric_limits<double>::infinity();
+    int32 bi = -1, bj = -1;
+    for (int32 i = 0; i < NumGauss(); ++i) {
+      if (!alive[i]) continue;
+      for (int32 j = i + 1; j < NumGauss(); ++j) {
+        if (!alive[j]) continue;
+        double loss = merged(i, j, &mean, &var);
+        if (loss < best) {
+          best = loss;
+          bi = i;
+          bj = j;
+        }
+      }
+    }
+    merged(bi, bj, &mean, &var);
+    means.row(bi) = mean;
+    vars.row(bi) = var;
+    w[bi] += w[bj];
+    logdet[bi] = var.array().log().sum();
+    alive[bj] = false;
+  }
+  VectorD nw(target);
+  MatrixD nm(target, d), nv(target, d);
+  int32 k = 0;
+  for (int32 m = 0; m < NumGauss(); ++m)
+    if (alive[m]) {
+      nw[k] = w[m];
+      nm.row(k) = means.row(m);
+      nv.row(k) = vars.row(m);
+      ++k;
+    }
+  SetParams(nw, nm, nv);
+}
+
 void DiagGmm::RemoveComponent(int32 m) {
   LK_ASSERT(m >= 0 && m < NumGauss() && NumGauss() > 1);
   MatrixD means, vars;

@@ -47,6 +47,12 @@ class DiagGmm {
   /// DiagGmm::Split): weight halved, means moved by
   /// +-perturb_factor * stddev * N(0,1) per dimension.
   void Split(int32 target, float perturb_factor, std::mt19937 *rng);
+  /// Merges pairs of components until there are `target` (Kaldi's
+  /// DiagGmm::Merge): each time the pair whose merge loses the least
+  /// likelihood, 0.5 (w log|S| - w_i log|S_i| - w_j log|S_j|), by the
+  /// moment-matched Gaussian (weights add; mean and variance keep the
+  /// pair's first and second moments).
+  void Merge(int32 target);
   /// Removes component m.
   void RemoveComponent(int32 m);
 

@@ -40,7 +40,8 @@ int main(int argc, char *argv[]) {
     po.Register("min-count", &min_count,
                 "Minimum occupancy per Gaussian after mixing up");
     po.Register("write-occs", &occs_wx,
-                "File to write the per-pdf occupancies to (a vector)");
+                "File to write the per-pdf occupancies to (a float vector, "
+                "as Kaldi's; the input of gmm-mixup)");
     gmm_opts.Register(&po);
     tcfg.Register(&po);
     po.Read(argc, argv);
@@ -98,7 +99,7 @@ int main(int argc, char *argv[]) {
     }
     if (!occs_wx.empty())
       WriteKaldiObjectAtomic(occs_wx, binary, [&](std::ostream &os) {
-        WriteKaldiVector(os, binary, occs);
+        WriteKaldiVector(os, binary, VectorF(occs.cast<float>()));
       });
     WriteGmmModel(po.GetArg(3), binary, trans_model, am);
     LK_LOG << "Written model to " << po.GetArg(3) << ": " << am.NumPdfs()
