@@ -21,7 +21,7 @@ int main(int argc, char *argv[]) {
         "--write-occs).\n"
         "\n"
         "Usage: gmm-mixup [options] <model-in> <occs-in> <model-out>\n"
-        "e.g.: gmm-mixup --mix-up=300 1.mdl 1.occs /tmp/1.mix.mdl\n";
+        "e.g.: gmm-mixup --mix-up=300 --min-count=5 tri/1.mdl tri/1.occs /tmp/1.mix.mdl\n";
     ParseOptions po(usage);
     bool binary = true;
     int32 mixup = 0, mixdown = 0;
