@@ -9,6 +9,8 @@
 
 #include "gmm/gmm-train.h"
 
+#include "base/timer.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <set>
@@ -104,12 +106,15 @@ AlignStatus AlignUtterance(const TransitionModel &trans_model,
                            float acoustic_scale, const MatrixF &feats,
                            const std::vector<int32> &words,
                            std::vector<int32> *alignment, double *score,
-                           bool *retried, std::string *message) {
+                           bool *retried, std::string *message,
+                           double *graph_seconds) {
   *retried = false;
   AlignGraph graph;
-  if (!BuildTrainingGraph(trans_model, &tree, lexicon, words, graph_opts,
-                          &graph, message))
-    return AlignStatus::kUnknownWord;
+  Timer timer;
+  bool built = BuildTrainingGraph(trans_model, &tree, lexicon, words,
+                                  graph_opts, &graph, message);
+  if (graph_seconds) *graph_seconds += timer.Elapsed();
+  if (!built) return AlignStatus::kUnknownWord;
   int32 min_frames = graph.MinFrames();
   if (feats.rows() < min_frames || min_frames == 0) {
     *message = "too short for its transcript: " + std::to_string(feats.rows()) +

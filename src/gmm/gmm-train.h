@@ -49,7 +49,9 @@ enum class AlignStatus { kOk, kUnknownWord, kTooShort, kNoPath };
 /// Forced alignment of one utterance: builds the graph of `words` with the
 /// pdfs `tree` gives each state in its phone context, checks it fits in
 /// the frames, and runs Viterbi with beam and retry beam.  *message
-/// explains a failure; *retried is set if the retry beam was used.
+/// explains a failure; *retried is set if the retry beam was used.  If
+/// graph_seconds is not null, the time spent building the graph is added
+/// to it.
 AlignStatus AlignUtterance(const TransitionModel &trans_model,
                            const ContextDependency &tree,
                            const AmDiagGmm &am, const Lexicon &lexicon,
@@ -58,7 +60,8 @@ AlignStatus AlignUtterance(const TransitionModel &trans_model,
                            float acoustic_scale, const MatrixF &feats,
                            const std::vector<int32> &words,
                            std::vector<int32> *alignment, double *score,
-                           bool *retried, std::string *message);
+                           bool *retried, std::string *message,
+                           double *graph_seconds = nullptr);
 
 }  // namespace lipkit
 

@@ -61,7 +61,7 @@ int main(int argc, char *argv[]) {
     RandomAccessInt32VectorReader transcript_reader(po.GetArg(5));
     Int32VectorWriter writer(po.GetArg(6));
     int64 num_done = 0, num_err = 0, num_retried = 0, frames = 0;
-    double tot_like = 0.0;
+    double tot_like = 0.0, graph_secs = 0.0;
     Timer timer;
     for (; !feature_reader.Done(); feature_reader.Next()) {
       const std::string &key = feature_reader.Key();
@@ -81,7 +81,8 @@ int main(int argc, char *argv[]) {
       std::string message;
       AlignStatus status = AlignUtterance(
           trans_model, tree, am, lexicon, graph_opts, align_config, acoustic_scale,
-          feats, transcript_reader.Value(key), &ali, &score, &retried, &message);
+          feats, transcript_reader.Value(key), &ali, &score, &retried, &message,
+          &graph_secs);
       if (retried) {
         ++num_retried;
         LK_WARN << "Retried utterance " << key << " with beam "
@@ -104,7 +105,8 @@ int main(int argc, char *argv[]) {
            << num_retried << "; average score per frame "
            << (frames ? tot_like / frames : 0.0) << " over " << frames
            << " frames (" << (secs > 0 ? frames / secs : 0.0)
-           << " frames per second).";
+           << " frames per second; " << graph_secs
+           << " s building graphs).";
     int64 total = num_done + num_err;
     bool within = num_err <= max_fail_frac * total;
     return (ok && num_done > 0 && within) ? 0 : 1;
