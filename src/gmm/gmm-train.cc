@@ -115,6 +115,16 @@ AlignStatus AlignUtterance(const TransitionModel &trans_model,
                                   graph_opts, &graph, message);
   if (graph_seconds) *graph_seconds += timer.Elapsed();
   if (!built) return AlignStatus::kUnknownWord;
+  return AlignCompiledUtterance(graph, am, align_config, acoustic_scale, feats,
+                                alignment, score, retried, message);
+}
+
+AlignStatus AlignCompiledUtterance(const AlignGraph &graph, const AmDiagGmm &am,
+                                   const AlignConfig &align_config,
+                                   float acoustic_scale, const MatrixF &feats,
+                                   std::vector<int32> *alignment, double *score,
+                                   bool *retried, std::string *message) {
+  *retried = false;
   int32 min_frames = graph.MinFrames();
   if (feats.rows() < min_frames || min_frames == 0) {
     *message = "too short for its transcript: " + std::to_string(feats.rows()) +

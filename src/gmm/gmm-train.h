@@ -63,6 +63,16 @@ AlignStatus AlignUtterance(const TransitionModel &trans_model,
                            bool *retried, std::string *message,
                            double *graph_seconds = nullptr);
 
+/// Forced alignment of one utterance on a graph already built (and given
+/// its transition weights): checks the graph fits in the frames, then
+/// Viterbi with beam and retry beam.  The graph's pdfs must be the model's
+/// (CheckAlignGraph).
+AlignStatus AlignCompiledUtterance(const AlignGraph &graph, const AmDiagGmm &am,
+                                   const AlignConfig &align_config,
+                                   float acoustic_scale, const MatrixF &feats,
+                                   std::vector<int32> *alignment, double *score,
+                                   bool *retried, std::string *message);
+
 }  // namespace lipkit
 
 #endif  // LIPKIT_GMM_GMM_TRAIN_H_

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <set>
+#include <sstream>
 
 #include "base/log.h"
 #include "hmm/triphone-test-utils.h"
@@ -228,6 +229,70 @@ TEST(EqualAlign, UsesTheTreeInContext) {
                                &pdf));
       EXPECT_EQ(tm.TransitionIdToPdf(tid), pdf);
     }
+}
+
+}  // namespace
+}  // namespace lipkit
+
+namespace lipkit {
+namespace {
+
+TEST(AlignGraph, WriteReadAndTransitionWeightsAtAlignmentTime) {
+  HmmTopology topo = MakeTriphoneTestTopo();
+  ContextDependency tree = MakeTriphoneTestTree();
+  TransitionModel tm(tree, topo);
+  Lexicon lex;
+  lex.AddPronunciation(10, {1});
+  lex.AddPronunciation(10, {3, 2});
+  lex.AddPronunciation(11, {2});
+  TrainingGraphOptions opts;
+  opts.optional_silence = 4;
+  opts.transition_scale = 1.0f;
+  opts.self_loop_scale = 0.1f;
+  AlignGraph direct, compiled;
+  std::string err;
+  ASSERT_TRUE(BuildTrainingGraph(tm, &tree, lex, {10, 11}, opts, &direct, &err));
+  TrainingGraphOptions zero = opts;
+  zero.transition_scale = zero.self_loop_scale = 0.0f;
+  ASSERT_TRUE(BuildTrainingGraph(tm, &tree, lex, {10, 11}, zero, &compiled, &err));
+  for (bool binary : {true, false}) {
+    std::ostringstream os;
+    WriteAlignGraph(os, binary, compiled);
+    std::istringstream is(os.str());
+    AlignGraph g;
+    ReadAlignGraph(is, binary, &g);
+    EXPECT_EQ(g.pdfs, compiled.pdfs);
+    EXPECT_EQ(g.node_col, compiled.node_col);
+    ASSERT_EQ(g.arcs.size(), compiled.arcs.size());
+    ASSERT_TRUE(CheckAlignGraph(g, tm, tm.NumPdfs(), &err)) << err;
+    // Adding the transition weights afterwards gives the directly built
+    // graph's weights: exactly for self-loops and arcs inside phones,
+    // within 1e-6 elsewhere (float sums in another order; text keeps 7
+    // significant digits).
+    AddTransitionWeights(tm, 1.0f, 0.1f, &g);
+    for (size_t n = 0; n < g.arcs.size(); ++n) {
+      ASSERT_EQ(g.arcs[n].size(), direct.arcs[n].size());
+      for (size_t k = 0; k < g.arcs[n].size(); ++k) {
+        EXPECT_EQ(g.arcs[n][k].dest, direct.arcs[n][k].dest);
+        EXPECT_EQ(g.arcs[n][k].tid, direct.arcs[n][k].tid);
+        EXPECT_NEAR(g.arcs[n][k].weight, direct.arcs[n][k].weight, 1e-6);
+      }
+    }
+    ASSERT_EQ(g.start.size(), direct.start.size());
+    for (size_t k = 0; k < g.start.size(); ++k)
+      EXPECT_NEAR(g.start[k].second, direct.start[k].second, 1e-6);
+  }
+  // A graph for another model is refused.
+  std::vector<int32> num_classes(5, 0);
+  for (int32 p = 1; p <= 4; ++p) num_classes[p] = topo.NumPdfClasses(p);
+  TransitionModel mono(MonophoneContextDependency({{1}, {2}, {3}, {4}}, num_classes), topo);
+  EXPECT_FALSE(CheckAlignGraph(compiled, mono, mono.NumPdfs(), &err));
+  // Truncated input throws.
+  std::ostringstream os;
+  WriteAlignGraph(os, true, compiled);
+  std::istringstream cut(os.str().substr(0, os.str().size() / 2));
+  AlignGraph g;
+  EXPECT_THROW(ReadAlignGraph(cut, true, &g), Error);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 #include <unordered_map>
 
 #include "base/log.h"
+#include "util/io-funcs.h"
+#include "util/kaldi-holder.h"
 #include "util/kaldi-io.h"
 #include "util/text-utils.h"
 
@@ -170,6 +172,149 @@ int32 FindTransitionState(const TransitionModel &tm, int32 phone,
 }
 
 }  // namespace
+
+float TransitionWeight(const TransitionModel &tm, float transition_scale,
+                       float self_loop_scale, int32 tid) {
+  const int32 ts = tm.TransitionIdToTransitionState(tid);
+  const float self_lp = tm.GetSelfLoopLogProb(ts);
+  if (tm.IsSelfLoop(tid)) return self_loop_scale * self_lp;
+  double log_not_self =
+      std::isinf(self_lp) ? 0.0
+                          : std::log1p(-std::exp(static_cast<double>(self_lp)));
+  return static_cast<float>(
+      transition_scale * tm.GetTransitionLogProbIgnoringSelfLoops(tid) +
+      self_loop_scale * log_not_self);
+}
+
+void AddTransitionWeights(const TransitionModel &tm, float transition_scale,
+                          float self_loop_scale, AlignGraph *graph) {
+  for (auto &node_arcs : graph->arcs)
+    for (AlignGraph::Arc &a : node_arcs)
+      a.weight += TransitionWeight(tm, transition_scale, self_loop_scale, a.tid);
+}
+
+bool CheckAlignGraph(const AlignGraph &graph, const TransitionModel &tm,
+                     int32 num_pdfs, std::string *error) {
+  const int32 n = graph.NumNodes();
+  for (int32 pdf : graph.pdfs)
+    if (pdf < 0 || pdf >= num_pdfs) {
+      *error = "the graph uses pdf " + std::to_string(pdf) +
+               ", the model has " + std::to_string(num_pdfs);
+      return false;
+    }
+  for (int32 node = 0; node < n; ++node) {
+    const int32 pdf = graph.pdfs[graph.node_col[node]];
+    for (const AlignGraph::Arc &a : graph.arcs[node]) {
+      if (!tm.IsTransitionId(a.tid)) {
+        *error = "node " + std::to_string(node) + " has an arc labelled " +
+                 std::to_string(a.tid) + ", not a transition-id of the model (1.." +
+                 std::to_string(tm.NumTransitionIds()) + ")";
+        return false;
+      }
+      if (tm.TransitionIdToPdf(a.tid) != pdf) {
+        *error = "node " + std::to_string(node) + " has pdf " +
+                 std::to_string(pdf) + " but its arc's transition-id " +
+                 std::to_string(a.tid) + " has pdf " +
+                 std::to_string(tm.TransitionIdToPdf(a.tid)) +
+                 " (was the graph compiled for another model?)";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+void WriteAlignGraph(std::ostream &os, bool binary, const AlignGraph &g) {
+  WriteToken(os, binary, "<AlignGraph>");
+  WriteToken(os, binary, "<Pdfs>");
+  WriteIntegerVector(os, binary, g.pdfs);
+  WriteToken(os, binary, "<NodeCols>");
+  WriteIntegerVector(os, binary, g.node_col);
+  WriteToken(os, binary, "<Start>");
+  WriteBasicType(os, binary, static_cast<int32>(g.start.size()));
+  for (const auto &s : g.start) {
+    WriteBasicType(os, binary, s.first);
+    WriteBasicType(os, binary, s.second);
+  }
+  WriteToken(os, binary, "<Arcs>");
+  WriteBasicType(os, binary, g.NumNodes());
+  for (const auto &node_arcs : g.arcs) {
+    WriteBasicType(os, binary, static_cast<int32>(node_arcs.size()));
+    for (const AlignGraph::Arc &a : node_arcs) {
+      WriteBasicType(os, binary, a.dest);
+      WriteBasicType(os, binary, a.tid);
+      WriteBasicType(os, binary, a.weight);
+    }
+  }
+  WriteToken(os, binary, "</AlignGraph>");
+}
+
+void ReadAlignGraph(std::istream &is, bool binary, AlignGraph *g) {
+  *g = AlignGraph();
+  ExpectToken(is, binary, "<AlignGraph>");
+  ExpectToken(is, binary, "<Pdfs>");
+  ReadIntegerVector(is, binary, &g->pdfs);
+  ExpectToken(is, binary, "<NodeCols>");
+  ReadIntegerVector(is, binary, &g->node_col);
+  const int32 num_nodes = static_cast<int32>(g->node_col.size());
+  const int32 num_cols = static_cast<int32>(g->pdfs.size());
+  for (int32 c : g->node_col)
+    if (c < 0 || c >= num_cols)
+      LK_ERR << "AlignGraph: node column " << c << " out of range (" << num_cols
+             << " pdfs)";
+  const int32 kMaxCount = 1 << 26;
+  int32 k;
+  ExpectToken(is, binary, "<Start>");
+  ReadBasicType(is, binary, &k);
+  if (k < 0 || k > num_nodes) LK_ERR << "AlignGraph: bad number of entry nodes " << k;
+  g->start.resize(k);
+  for (auto &s : g->start) {
+    ReadBasicType(is, binary, &s.first);
+    ReadBasicType(is, binary, &s.second);
+    if (s.first < 0 || s.first >= num_nodes)
+      LK_ERR << "AlignGraph: entry node " << s.first << " out of range ("
+             << num_nodes << " nodes)";
+  }
+  ExpectToken(is, binary, "<Arcs>");
+  ReadBasicType(is, binary, &k);
+  if (k != num_nodes)
+    LK_ERR << "AlignGraph: arcs for " << k << " nodes, expected " << num_nodes;
+  g->arcs.resize(num_nodes);
+  for (auto &node_arcs : g->arcs) {
+    ReadBasicType(is, binary, &k);
+    if (k < 0 || k > kMaxCount) LK_ERR << "AlignGraph: bad number of arcs " << k;
+    node_arcs.resize(k);
+    for (AlignGraph::Arc &a : node_arcs) {
+      ReadBasicType(is, binary, &a.dest);
+      ReadBasicType(is, binary, &a.tid);
+      ReadBasicType(is, binary, &a.weight);
+      if (a.dest < AlignGraph::kFinal || a.dest >= num_nodes)
+        LK_ERR << "AlignGraph: arc destination " << a.dest << " out of range ("
+               << num_nodes << " nodes)";
+      if (!std::isfinite(a.weight))
+        LK_ERR << "AlignGraph: arc weight " << a.weight << " is not finite";
+    }
+  }
+  ExpectToken(is, binary, "</AlignGraph>");
+}
+
+void AlignGraphHolder::Write(std::ostream &os, bool binary, const T &t) {
+  InitKaldiOutputStream(os, binary);
+  WriteAlignGraph(os, binary, t);
+  if (!binary) os << '\n';
+}
+
+void AlignGraphHolder::Read(std::istream &is) {
+  bool binary;
+  InitKaldiInputStream(is, &binary);
+  ReadAlignGraph(is, binary, &t_);
+  if (!binary) internal::ConsumeLineEnd(is, "AlignGraph");
+}
+
+bool AlignGraphHolder::ExtractRange(const T &, const std::string &range, T *) {
+  LK_ERR << "Range specifier " << range << " is only allowed for matrices";
+  return false;
+}
 
 ContextStateLookup::ContextStateLookup(const TransitionModel &trans_model,
                                        const ContextDependency *ctx_dep)
@@ -397,22 +542,11 @@ bool Expand(const ContextStateLookup &lookup, const PhoneGraph &g,
                       (!use_right || Contains(c.rights, 0));
       for (int32 s = 0; s < final_state; ++s) {
         int32 ts = c.ts[s], node = c.nodes[s];
-        float self_lp = tm.GetSelfLoopLogProb(ts);
-        double log_not_self =
-            std::isinf(self_lp)
-                ? 0.0
-                : std::log1p(-std::exp(static_cast<double>(self_lp)));
         for (int32 i = 0; i < tm.NumTransitionIndices(ts); ++i) {
           int32 tid = tm.PairToTransitionId(ts, i);
           int32 dest = tm.TransitionIdToDestState(tid);
-          float w;
-          if (dest == s)
-            w = opts.self_loop_scale * self_lp;
-          else
-            w = static_cast<float>(
-                opts.transition_scale *
-                    tm.GetTransitionLogProbIgnoringSelfLoops(tid) +
-                opts.self_loop_scale * log_not_self);
+          float w = TransitionWeight(tm, opts.transition_scale,
+                                     opts.self_loop_scale, tid);
           if (dest != final_state) {
             graph->arcs[node].push_back({c.nodes[dest], tid, w});
           } else {

@@ -13,7 +13,9 @@
 #ifndef LIPKIT_HMM_TRAINING_GRAPH_H_
 #define LIPKIT_HMM_TRAINING_GRAPH_H_
 
+#include <istream>
 #include <map>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -94,6 +96,51 @@ class ContextStateLookup {
   const ContextDependency *ctx_dep_;
   int32 left_ = 0, right_ = 0;
   mutable std::map<std::pair<int32, int32>, int32> mono_cache_;
+};
+
+/// The log weight a graph arc with transition-id `tid` takes from the
+/// transition model: self_loop_scale * log p(self-loop) for self-loops,
+/// else transition_scale * log p(tid | not a self-loop) + self_loop_scale
+/// * log(1 - p(self-loop)), as Kaldi's graphs weight them.
+float TransitionWeight(const TransitionModel &trans_model,
+                       float transition_scale, float self_loop_scale,
+                       int32 tid);
+
+/// Adds TransitionWeight() to every arc: graphs compiled with zero scales
+/// (compile-train-graphs) get the current model's transition
+/// probabilities at alignment time, as Kaldi's gmm-align-compiled does.
+void AddTransitionWeights(const TransitionModel &trans_model,
+                          float transition_scale, float self_loop_scale,
+                          AlignGraph *graph);
+
+/// Checks that a graph (e.g. read from an archive) fits a model: node
+/// columns and arc destinations in range, every label a transition-id of
+/// trans_model whose pdf is the node's, pdfs below num_pdfs.  False with
+/// *error naming the first problem.
+bool CheckAlignGraph(const AlignGraph &graph, const TransitionModel &trans_model,
+                     int32 num_pdfs, std::string *error);
+
+/// An AlignGraph as a table object (lipkit's own format, Kaldi token
+/// style; there is no FST):
+///   <AlignGraph> <Pdfs> [ pdfs ] <NodeCols> [ cols ] <Start> K (node w)*K
+///   <Arcs> N then per node: M (dest tid weight)*M  </AlignGraph>
+/// Weights are floats: binary archives keep them exactly, text ones to
+/// 7 significant digits.
+void WriteAlignGraph(std::ostream &os, bool binary, const AlignGraph &graph);
+/// Throws on malformed input (sizes, indices out of range).
+void ReadAlignGraph(std::istream &is, bool binary, AlignGraph *graph);
+
+class AlignGraphHolder {
+ public:
+  typedef AlignGraph T;
+  static void Write(std::ostream &os, bool binary, const T &t);
+  void Read(std::istream &is);
+  const T &Value() const { return t_; }
+  T &Value() { return t_; }
+  static bool ExtractRange(const T &, const std::string &range, T *);
+
+ private:
+  T t_;
 };
 
 /// Builds the graph of `words` (word ids): each word by any of its

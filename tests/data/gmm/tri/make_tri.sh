@@ -6,7 +6,7 @@
 # tree and 0.mdl come from make_tri.py (a hand-designed tree; each pdf
 # starts as the monophone pdf of its phone and state), then one EM pass on
 # the converted monophone alignments gives 1.mdl, and gmm-align with the
-# triphone tree gives ali_1.ark.
+# triphone tree gives ali_1.ark; compile-train-graphs gives graphs.ark.
 set -euo pipefail
 cd "$(dirname "$0")"
 export PATH="$(cd ../../../.. && pwd)/bin:$PATH"
@@ -24,3 +24,7 @@ gmm-est --min-gaussian-occupancy=3 --write-occs=1.occs 0.mdl "$tmp/0.acc" 1.mdl
 gmm-align --optional-silence=1 --beam=10 --retry-beam=40 --acoustic-scale=0.1 \
   --self-loop-scale=0.1 tree 1.mdl ../lang/phones/align_lexicon.int \
   ark:../feats.ark ark:../text.int ark:ali_1.ark
+# Graphs of the 8 utterances that have features.
+feat-to-len ark:../feats.ark ark,t:- | awk 'NR == FNR { k[$1] = 1; next } $1 in k' - ../text.int > "$tmp/text.int"
+compile-train-graphs --optional-silence=1 tree 1.mdl ../lang/phones/align_lexicon.int \
+  ark:"$tmp/text.int" ark:graphs.ark
