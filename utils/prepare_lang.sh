@@ -11,7 +11,8 @@ lexicon (e.g. '<unk>' pronounced SPN). Writes <lang-dir>/phones.txt,
 words.txt, topo (3-state left-to-right phones, 5-state silence), oov.txt,
 lexiconp.txt and lexiconp_disambig.txt (with .int forms), and phones/
 (silence, nonsilence, optional_silence, disambig, context_indep, sets, roots,
-extra_questions, word_boundary, align_lexicon; .txt and .int).
+extra_questions, word_boundary, align_lexicon; .txt and .int; silence,
+nonsilence, optional_silence and context_indep also as colon-separated .csl).
 Options:
   --position-dependent-phones true|false   word-position phones _B _E _I _S (default true)
 e.g.: prepare_lang.sh data/local/dict '<unk>' data/local/lang_tmp data/lang"

@@ -35,56 +35,23 @@ lang=$2
 srcdir=$3
 dir=$4
 
-for f in "$data/feats.scp" "$data/text" "$lang/words.txt" "$srcdir/final.mdl" \
-         "$srcdir/tree" "$lang/phones/align_lexicon.int" \
-         "$lang/phones/optional_silence.int"; do
-  [ -f "$f" ] || { echo "$0: no such file $f" >&2; exit 1; }
-done
+. steps/lib/gmm_common.sh
+gmm_check_files "$0" "$data/feats.scp" "$data/text" "$lang/words.txt" "$srcdir/final.mdl" \
+  "$srcdir/tree" "$lang/phones/align_lexicon.int" "$lang/phones/optional_silence.int"
 
 mkdir -p "$dir/log"
 echo "$nj" > "$dir/num_jobs"
 sdata=$data/split$nj
-# Split by speaker (per-speaker CMVN needs whole speakers in each part).
-if ! [ -d "$sdata" ] || [ "$data/feats.scp" -nt "$sdata" ]; then
-  utils/split_data.sh --per-spk true "$data" "$nj"
-fi
+gmm_split_data "$data" "$nj"
 
 cp "$srcdir/tree" "$dir/"
 cp -L "$srcdir/final.mdl" "$dir/final.mdl"
-for f in cmvn_opts delta_opts feat_type use_cmvn; do
-  [ -f "$srcdir/$f" ] && cp "$srcdir/$f" "$dir/"
-done
-cmvn_opts=$(cat "$dir/cmvn_opts" 2>/dev/null || true)
-delta_opts=$(cat "$dir/delta_opts" 2>/dev/null || true)
-feat_type=$(cat "$dir/feat_type" 2>/dev/null || echo delta)
-use_cmvn=$(cat "$dir/use_cmvn" 2>/dev/null || echo true)
-if $use_cmvn && [ ! -f "$data/cmvn.scp" ]; then
-  echo "$0: the model was trained with CMVN but $data/cmvn.scp does not exist" >&2
-  exit 1
-fi
-base=
-$use_cmvn && base="apply-cmvn $cmvn_opts --utt2spk=ark:$sdata/JOB/utt2spk scp:$sdata/JOB/cmvn.scp scp:$sdata/JOB/feats.scp ark:- |"
-case "$feat_type" in
-  delta)
-    if [ -n "$base" ]; then
-      feats="ark,s,cs:$base add-deltas $delta_opts ark:- ark:- |"
-    else
-      feats="ark,s,cs:add-deltas $delta_opts scp:$sdata/JOB/feats.scp ark:- |"
-    fi ;;
-  raw)
-    if [ -n "$base" ]; then feats="ark,s,cs:$base"; else feats="scp:$sdata/JOB/feats.scp"; fi ;;
-  *) echo "$0: feature type $feat_type is not supported" >&2; exit 1 ;;
-esac
+gmm_copy_feat_opts "$srcdir" "$dir"
+feats=$(gmm_feats "$dir" "$sdata")
 
 sil=$(cat "$lang/phones/optional_silence.int")
-oov=-1
-[ -f "$lang/oov.int" ] && oov=$(cat "$lang/oov.int")
 if [ "$stage" -le 0 ]; then
-  for n in $(seq "$nj"); do
-    awk -v oov="$oov" 'NR == FNR { id[$1] = $2; next }
-      { printf "%s", $1; for (i = 2; i <= NF; i++) printf " %s", ($i in id) ? id[$i] : oov; print "" }' \
-      "$lang/words.txt" "$sdata/$n/text" > "$dir/text.$n.int"
-  done
+  gmm_text_int "$lang" "$sdata" "$nj" "$dir"
   echo "$0: aligning data in $data using model from $srcdir, putting alignments in $dir"
   $cmd JOB=1:"$nj" "$dir/log/align.JOB.log" \
     gmm-align $scale_opts --optional-silence=$sil --sil-prob=$sil_prob \

@@ -46,40 +46,21 @@ data=$1
 lang=$2
 dir=$3
 
-for f in "$data/feats.scp" "$data/text" "$lang/topo" "$lang/words.txt" \
-         "$lang/phones/align_lexicon.int" "$lang/phones/optional_silence.int"; do
-  [ -f "$f" ] || { echo "$0: no such file $f" >&2; exit 1; }
-done
+. steps/lib/gmm_common.sh
+gmm_check_files "$0" "$data/feats.scp" "$data/text" "$lang/topo" "$lang/words.txt" \
+  "$lang/phones/align_lexicon.int" "$lang/phones/optional_silence.int"
 
 mkdir -p "$dir/log"
 echo "$nj" > "$dir/num_jobs"
 sdata=$data/split$nj
-# Split by speaker (per-speaker CMVN needs whole speakers in each part).
-if ! [ -d "$sdata" ] || [ "$data/feats.scp" -nt "$sdata" ]; then
-  utils/split_data.sh --per-spk true "$data" "$nj"
-fi
+gmm_split_data "$data" "$nj"
 
-# The feature pipeline, saved for align_si.sh.
+# The feature pipeline, saved for the steps that use this model.
 echo "$cmvn_opts" > "$dir/cmvn_opts"
 echo "$delta_opts" > "$dir/delta_opts"
-if [ -f "$data/cmvn.scp" ]; then
-  base="apply-cmvn $cmvn_opts --utt2spk=ark:$sdata/JOB/utt2spk scp:$sdata/JOB/cmvn.scp scp:$sdata/JOB/feats.scp ark:- |"
-  echo true > "$dir/use_cmvn"
-else
-  base=
-  echo false > "$dir/use_cmvn"
-fi
-if $deltas; then
-  echo delta > "$dir/feat_type"
-  if [ -n "$base" ]; then
-    feats="ark,s,cs:$base add-deltas $delta_opts ark:- ark:- |"
-  else
-    feats="ark,s,cs:add-deltas $delta_opts scp:$sdata/JOB/feats.scp ark:- |"
-  fi
-else
-  echo raw > "$dir/feat_type"
-  if [ -n "$base" ]; then feats="ark,s,cs:$base"; else feats="scp:$sdata/JOB/feats.scp"; fi
-fi
+if [ -f "$data/cmvn.scp" ]; then echo true > "$dir/use_cmvn"; else echo false > "$dir/use_cmvn"; fi
+if $deltas; then echo delta > "$dir/feat_type"; else echo raw > "$dir/feat_type"; fi
+feats=$(gmm_feats "$dir" "$sdata")
 example_feats=${feats//JOB/1}
 sil=$(cat "$lang/phones/optional_silence.int")
 graph_opts="--optional-silence=$sil --sil-prob=$sil_prob"
@@ -101,13 +82,7 @@ incgauss=$(( (totgauss - numgauss) / max_iter_inc ))
 
 if [ "$stage" -le -2 ]; then
   echo "$0: writing integer transcripts (unknown words map to $lang/oov.int)."
-  oov=-1
-  [ -f "$lang/oov.int" ] && oov=$(cat "$lang/oov.int")
-  for n in $(seq "$nj"); do
-    awk -v oov="$oov" 'NR == FNR { id[$1] = $2; next }
-      { printf "%s", $1; for (i = 2; i <= NF; i++) printf " %s", ($i in id) ? id[$i] : oov; print "" }' \
-      "$lang/words.txt" "$sdata/$n/text" > "$dir/text.$n.int"
-  done
+  gmm_text_int "$lang" "$sdata" "$nj" "$dir"
 fi
 
 if [ "$stage" -le -1 ]; then
@@ -153,16 +128,5 @@ done
 
 ( cd "$dir" && rm -f final.mdl final.occs && ln -s "$x.mdl" final.mdl && ln -s "$x.occs" final.occs )
 
-# Average log-likelihood per frame of each iteration, from the acc logs
-# (frame-weighted over jobs).
-for f in "$dir"/log/acc.*.1.log; do
-  it=${f##*/acc.}; it=${it%%.*}
-  cat "$dir"/log/acc."$it".*.log | awk -v it="$it" '
-    /Overall avg like per frame/ { for (i = 1; i <= NF; i++) if ($i == "=") l = $(i + 1);
-                                   for (i = 1; i <= NF; i++) if ($i == "over") n = $(i + 1);
-                                   s += l * n; c += n }
-    END { if (c > 0) printf "%d %.6f %d\n", it, s / c, c }'
-done | sort -n > "$dir/log/like_per_iter.txt"
-echo "$0: average log-likelihood per frame by iteration (iteration like frames):"
-cat "$dir/log/like_per_iter.txt"
+gmm_like_per_iter "$dir"
 echo "$0: done training monophone system in $dir"

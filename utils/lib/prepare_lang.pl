@@ -140,6 +140,11 @@ put_both('nonsilence', @nonsilv);
 put_both('optional_silence', $optsil);
 put_both('disambig', @disambig);
 put_both('context_indep', @silv);
+# Kaldi's colon-separated lists, for options such as --ci-phones.
+for my $l (['silence', \@silv], ['nonsilence', \@nonsilv], ['optional_silence', [$optsil]],
+           ['context_indep', \@silv]) {
+  put("phones/$l->[0].csl", join(':', ids(\%pid, @{$l->[1]})));
+}
 my @sets = map { join(' ', map { variants($_) } @$_) } @$sil, @$nonsil;
 put_both('sets', @sets);
 put_both('roots', map { "shared split $_" } @sets);

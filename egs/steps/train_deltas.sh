@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Tied-state triphone GMM-HMMs on the features of the alignment directory
+# (Kaldi's steps/train_deltas.sh): decision-tree statistics from the
+# alignments, automatic questions, a tree with <num-leaves> leaves, one
+# Gaussian per leaf mixed up to <tot-gauss>, the old alignments converted to
+# the new tree, then EM with realignment.
+# The features are those of <ali-dir> (MFCC + CMVN + deltas after a
+# monophone system; LDA features if <ali-dir> has final.mat).
+# Writes $dir/{tree,final.mdl,final.occs,ali.JOB.gz}, and logs under
+# $dir/log/ (like_per_iter.txt: log-likelihood per frame by iteration).
+set -euo pipefail
+
+# Begin configuration section.
+nj=4
+cmd=utils/run.pl
+scale_opts="--transition-scale=1.0 --acoustic-scale=0.1 --self-loop-scale=0.1"
+num_iters=35      # number of EM iterations
+max_iter_inc=25   # last iteration that increases the number of Gaussians
+realign_iters="10 20 30"
+beam=10
+retry_beam=40
+power=0.25        # exponent on occupancy when allocating Gaussians
+cluster_thresh=-1 # leaf-merging threshold of build-tree (-1: the smallest split gain, as Kaldi)
+sil_prob=0.5
+max_fail_frac=0.1
+delta_opts=       # add-deltas options; only for a new delta system
+stage=-4
+# End configuration section.
+
+echo "$0 $*"
+. utils/parse_options.sh
+
+if [ $# -ne 6 ]; then
+  echo "Usage: steps/train_deltas.sh [options] <num-leaves> <tot-gauss> <data-dir> <lang-dir> <ali-dir> <exp-dir>"
+  echo " e.g.: steps/train_deltas.sh --nj 2 300 3000 data/train data/lang exp/mono_ali exp/tri1"
+  echo "main options (for others, see top of script file)"
+  echo "  --nj <nj>                # number of parallel jobs"
+  echo "  --cmd <cmd>              # how to run jobs (utils/run.pl, utils/slurm.pl)"
+  echo "  --num-iters <n>          # number of EM iterations"
+  echo "  --realign-iters '<its>'  # iterations that realign"
+  echo "  --stage <stage>          # stage to start from"
+  exit 1
+fi
+
+numleaves=$1
+totgauss=$2
+data=$3
+lang=$4
+alidir=$5
+dir=$6
+
+. steps/lib/gmm_common.sh
+gmm_check_files "$0" "$data/feats.scp" "$data/text" "$lang/topo" "$lang/words.txt" \
+  "$lang/phones/align_lexicon.int" "$lang/phones/optional_silence.int" \
+  "$lang/phones/sets.int" "$lang/phones/roots.int" "$lang/phones/context_indep.csl" \
+  "$alidir/final.mdl" "$alidir/ali.1.gz"
+[ "$numleaves" -ge 1 ] 2>/dev/null || { echo "$0: <num-leaves> must be a positive integer, got '$numleaves'" >&2; exit 1; }
+[ "$totgauss" -ge "$numleaves" ] 2>/dev/null || { echo "$0: <tot-gauss> must be an integer >= <num-leaves>, got '$totgauss'" >&2; exit 1; }
+gmm_check_nj "$alidir"
+
+mkdir -p "$dir/log"
+echo "$nj" > "$dir/num_jobs"
+sdata=$data/split$nj
+gmm_split_data "$data" "$nj"
+gmm_copy_feat_opts "$alidir" "$dir"
+if [ -n "$delta_opts" ]; then echo "$delta_opts" > "$dir/delta_opts"; fi
+feats=$(gmm_feats "$dir" "$sdata")
+numgauss=$numleaves
+incgauss=$(( (totgauss - numgauss) / max_iter_inc ))
+
+# (if, not &&: errexit does not apply inside a function called from a list)
+if [ "$stage" -le -4 ]; then gmm_tree_stats "$alidir/final.mdl" "$alidir"; fi
+if [ "$stage" -le -3 ]; then gmm_build_tree "$numleaves" "$numgauss" "$cluster_thresh"; fi
+if [ "$stage" -le -2 ]; then gmm_convert_ali "$alidir/final.mdl" "$alidir"; fi
+if [ "$stage" -le -1 ]; then gmm_text_int "$lang" "$sdata" "$nj" "$dir"; fi
+
+x=1
+while [ "$x" -lt "$num_iters" ]; do
+  echo "$0: training pass $x of $((num_iters - 1)) (logs: $dir/log/*.$x.*log)"
+  if [ "$stage" -le "$x" ]; then
+    if echo " $realign_iters " | grep -q " $x "; then
+      echo "$0: aligning data"
+      gmm_align_pass "$dir/$x.mdl" "align.$x" "$feats" "ark:| gzip -c > $dir/ali.JOB.gz"
+    fi
+    gmm_em_pass "$x" "$numgauss"
+  fi
+  [ "$x" -le "$max_iter_inc" ] && numgauss=$((numgauss + incgauss))
+  x=$((x + 1))
+done
+gmm_finish "$x" "triphone system"
