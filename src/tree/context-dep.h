@@ -73,6 +73,8 @@ class ContextDependency {
   bool Compute(const std::vector<int32> &phone_window, int32 pdf_class,
                int32 *pdf_id) const;
   int32 NumPdfs() const { return to_pdf_ ? to_pdf_->MaxResult() : 0; }
+  /// The map from events (keys 0..N-1 and -1) to pdf ids; null if empty.
+  const EventMap *ToPdfMap() const { return to_pdf_.get(); }
   void Read(std::istream &is, bool binary);
   void Write(std::ostream &os, bool binary) const;
 
