@@ -19,7 +19,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: gmm-init-model [options] <tree-in> <tree-stats-in> "
         "<topo-file> <model-out>\n"
-        "e.g.: gmm-init-model --write-occs=/tmp/1.occs tree treeacc lang/topo "
+        "e.g.: gmm-init-model --write-occs=/tmp/1.occs tree treeacc topo "
         "/tmp/1.mdl\n";
     ParseOptions po(usage);
     bool binary = true;

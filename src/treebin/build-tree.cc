@@ -22,7 +22,7 @@ int main(int argc, char *argv[]) {
         "Usage: build-tree [options] <tree-stats-in> <roots-file> "
         "<questions-file> <topo-file> <tree-out>\n"
         "e.g.: build-tree --max-leaves=100 --thresh=50 treeacc roots.int "
-        "questions.qst lang/topo /tmp/tree\n";
+        "questions.qst topo /tmp/tree\n";
     ParseOptions po(usage);
     bool binary = true;
     int32 context_width = 3;

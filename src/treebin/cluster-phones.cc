@@ -19,7 +19,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: cluster-phones [options] <tree-stats-in> "
         "<phone-sets-rxfilename> <clustered-phones-out>\n"
-        "e.g.: cluster-phones treeacc lang/phones/sets.int /tmp/questions.int\n";
+        "e.g.: cluster-phones treeacc sets.int /tmp/questions.int\n";
     ParseOptions po(usage);
     std::string pdf_class_list = "1";
     int32 central_position = 1, context_width = 3;

@@ -20,7 +20,7 @@ int main(int argc, char *argv[]) {
         "\n"
         "Usage: compile-questions [options] <topo> <questions-text-in> "
         "<questions-out>\n"
-        "e.g.: compile-questions lang/topo questions.int /tmp/questions.qst\n";
+        "e.g.: compile-questions topo questions.int /tmp/questions.qst\n";
     ParseOptions po(usage);
     bool binary = true;
     int32 context_width = 3, central_position = 1;
