@@ -45,18 +45,15 @@ void Questions::Write(std::ostream &os, bool binary) const {
   WriteToken(os, binary, "<Questions>");
   WriteToken(os, binary, "<NumKeys>");
   WriteBasicType(os, binary, static_cast<int32>(q_.size()));
+  if (!binary) os << '\n';
   for (const auto &p : q_) {
-    if (!binary) os << '\n';
     WriteToken(os, binary, "<Key>");
     WriteBasicType(os, binary, p.first);
     WriteToken(os, binary, "<NumQuestions>");
     WriteBasicType(os, binary, static_cast<int32>(p.second.size()));
-    for (const auto &q : p.second) {
-      if (!binary) os << '\n';
-      WriteIntegerVector(os, binary, q);
-    }
+    if (!binary) os << '\n';
+    for (const auto &q : p.second) WriteIntegerVector(os, binary, q);
   }
-  if (!binary) os << '\n';
   WriteToken(os, binary, "</Questions>");
   if (!binary) os << '\n';
 }

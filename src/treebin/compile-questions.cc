@@ -63,6 +63,14 @@ int main(int argc, char *argv[]) {
         seen.push_back(p);
       }
     }
+    {
+      std::vector<std::vector<int32>> unique_qs(qs);
+      std::sort(unique_qs.begin(), unique_qs.end());
+      size_t n = std::unique(unique_qs.begin(), unique_qs.end()) - unique_qs.begin();
+      if (n != qs.size())
+        LK_WARN << qs.size() - n << " duplicate questions in "
+                << PrintableRxfilename(po.GetArg(2)) << " (removed)";
+    }
     std::sort(seen.begin(), seen.end());
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
     if (seen.size() != topo.GetPhones().size())
