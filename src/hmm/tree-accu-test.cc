@@ -58,7 +58,9 @@ TEST(AccumulateTreeStats, CountsEveryFrameUnderItsEvent) {
     }
     int32 c;
     ASSERT_TRUE(EventValue(s.first, 1, &c));
-    if (c == 3) EXPECT_EQ(s.first.size(), 2u);  // context independent
+    if (c == 3) {
+      EXPECT_EQ(s.first.size(), 2u);  // context independent
+    }
   }
   EXPECT_EQ(total, 10.0);
   // A cut-off alignment does not split into phones.
