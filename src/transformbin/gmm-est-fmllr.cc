@@ -60,9 +60,10 @@ int main(int argc, char *argv[]) {
     int64 num_utts = 0, num_err = 0, num_spk = 0, num_identity = 0;
     double tot_impr = 0.0, tot_frames = 0.0;
     std::vector<PdfFrames> groups;
-    // Adds one utterance to accs; false (warned, counted) if it fails.
+    // Adds one utterance to accs and its (weighted) frames to *frames; a
+    // failed utterance is warned about and counted.
     auto accumulate = [&](const std::string &utt, const MatrixF &feats,
-                          FmllrDiagGmmAccs *accs) {
+                          FmllrDiagGmmAccs *accs, double *frames) {
       if (feats.cols() != dim)
         LK_ERR << "Features for utterance " << utt << " in " << feats_rspec
                << " have dimension " << feats.cols() << ", the model expects "
@@ -79,17 +80,20 @@ int main(int argc, char *argv[]) {
         ++num_err;
         return;
       }
-      for (const PdfFrames &g : groups)
+      for (const PdfFrames &g : groups) {
         accs->AccumulateFromGmm(am.GetPdf(g.pdf), g.feats, &g.weights);
+        *frames += g.weights.cast<double>().sum();
+      }
       ++num_utts;
     };
     // Estimates and writes the transform of one speaker (or utterance).
-    auto estimate = [&](const std::string &key, const FmllrDiagGmmAccs &accs) {
+    auto estimate = [&](const std::string &key, const FmllrDiagGmmAccs &accs,
+                        double frames) {
       MatrixD w = MatrixD::Zero(dim, dim + 1);
       w.leftCols(dim).setIdentity();
       double impr = 0.0;
       if (!accs.Update(fmllr_opts, &w, &impr, nullptr)) {
-        LK_WARN << "Speaker " << key << ": " << accs.beta()
+        LK_WARN << "Speaker " << key << ": " << frames
                 << " frames, not more than --fmllr-min-count="
                 << fmllr_opts.min_count << "; writing the identity [I 0]";
         ++num_identity;
@@ -99,7 +103,7 @@ int main(int argc, char *argv[]) {
                << impr / accs.beta() << " per frame";
       }
       tot_impr += impr;
-      tot_frames += accs.beta();
+      tot_frames += frames;
       writer.Write(key, w.cast<float>());
       ++num_spk;
     };
@@ -110,6 +114,7 @@ int main(int argc, char *argv[]) {
       RandomAccessBaseFloatMatrixReader feature_reader(feats_rspec);
       for (; !spk2utt.Done(); spk2utt.Next()) {
         FmllrDiagGmmAccs accs(dim);
+        double frames = 0.0;
         for (const std::string &utt : spk2utt.Value()) {
           if (!feature_reader.HasKey(utt)) {
             LK_WARN << "No features for utterance " << utt << " in "
@@ -117,18 +122,20 @@ int main(int argc, char *argv[]) {
             ++num_err;
             continue;
           }
-          accumulate(utt, feature_reader.Value(utt), &accs);
+          accumulate(utt, feature_reader.Value(utt), &accs, &frames);
         }
-        estimate(spk2utt.Key(), accs);
+        estimate(spk2utt.Key(), accs, frames);
       }
       ok = spk2utt.Close();
     } else {
       SequentialBaseFloatMatrixReader feature_reader(feats_rspec);
       for (; !feature_reader.Done(); feature_reader.Next()) {
         FmllrDiagGmmAccs accs(dim);
+        double frames = 0.0;
         const int64 before = num_err;
-        accumulate(feature_reader.Key(), feature_reader.Value(), &accs);
-        if (num_err == before) estimate(feature_reader.Key(), accs);
+        accumulate(feature_reader.Key(), feature_reader.Value(), &accs,
+                   &frames);
+        if (num_err == before) estimate(feature_reader.Key(), accs, frames);
       }
       ok = feature_reader.Close();
     }
