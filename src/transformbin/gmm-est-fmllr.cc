@@ -98,7 +98,7 @@ int main(int argc, char *argv[]) {
                 << fmllr_opts.min_count << "; writing the identity [I 0]";
         ++num_identity;
       } else {
-        LK_LOG << "Speaker " << key << ": " << accs.beta()
+        LK_LOG << "Speaker " << key << ": " << frames
                << " frames, objective improvement "
                << impr / accs.beta() << " per frame";
       }
