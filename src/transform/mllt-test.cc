@@ -128,6 +128,30 @@ TEST(Mllt, ReadWriteAdd) {
   EXPECT_THROW(accs.Read(is, true, true), Error);
 }
 
+TEST(Mllt, RandPruneIsUnbiased) {
+  // Eight overlapping components: many posteriors fall below 0.25; the
+  // pruned statistics keep the count in expectation (within 1%).
+  std::mt19937 rng(31);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int32 dim = 2, num_gauss = 8, n = 20000;
+  MatrixD means(num_gauss, dim);
+  for (int32 m = 0; m < num_gauss; ++m)
+    for (int32 i = 0; i < dim; ++i) means(m, i) = 0.5 * g(rng);
+  DiagGmm gmm(num_gauss, dim);
+  gmm.SetParams(VectorD::Constant(num_gauss, 1.0 / num_gauss), means,
+                MatrixD::Ones(num_gauss, dim));
+  MatrixF x(n, dim);
+  for (int32 t = 0; t < n; ++t)
+    for (int32 i = 0; i < dim; ++i) x(t, i) = static_cast<float>(g(rng));
+  MlltAccs exact(dim), pruned(dim);
+  pruned.SetRandPrune(0.25f, 1);
+  exact.AccumulateFromGmm(gmm, x, nullptr);
+  pruned.AccumulateFromGmm(gmm, x, nullptr);
+  EXPECT_NEAR(pruned.beta(), exact.beta(), 0.01 * exact.beta());
+  EXPECT_NE(pruned.beta(), exact.beta());
+  EXPECT_TRUE(pruned.G()[0].isApprox(exact.G()[0], 0.02));
+}
+
 TEST(Mllt, RejectsEmptyStatistics) {
   MlltAccs accs(3);
   MatrixD a = MatrixD::Identity(3, 3);

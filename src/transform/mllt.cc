@@ -18,6 +18,13 @@ void MlltAccs::Init(int32 dim) {
   G_.assign(dim, MatrixD::Zero(dim, dim));
 }
 
+void MlltAccs::SetRandPrune(float rand_prune, uint32 seed) {
+  if (!(rand_prune >= 0.0f))
+    LK_ERR << "--rand-prune must be >= 0, got " << rand_prune;
+  rand_prune_ = rand_prune;
+  rng_.seed(seed);
+}
+
 double MlltAccs::AccumulateFromGmm(const DiagGmm &gmm, const MatrixF &feats,
                                    const VectorF *weights) {
   VectorF loglikes;
@@ -30,6 +37,14 @@ double MlltAccs::AccumulateFromGmm(const DiagGmm &gmm, const MatrixF &feats,
     tot = weights->cast<double>().dot(loglikes.cast<double>());
   } else {
     tot = loglikes.cast<double>().sum();
+  }
+  if (rand_prune_ > 0.0f) {
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (Eigen::Index t = 0; t < post.rows(); ++t)
+      for (Eigen::Index m = 0; m < post.cols(); ++m) {
+        float &p = post(t, m);
+        if (p < rand_prune_) p = (u(rng_) * rand_prune_ < p) ? rand_prune_ : 0.0f;
+      }
   }
   AccumulateFromPosteriors(gmm, feats, post);
   return tot;

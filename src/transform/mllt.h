@@ -15,6 +15,7 @@
 
 #include <istream>
 #include <ostream>
+#include <random>
 #include <vector>
 
 #include "gmm/diag-gmm.h"
@@ -30,6 +31,12 @@ class MlltAccs {
   int32 Dim() const { return static_cast<int32>(G_.size()); }
   double beta() const { return beta_; }
   const std::vector<MatrixD> &G() const { return G_; }
+
+  /// Kaldi's --rand-prune: in AccumulateFromGmm a weighted posterior p below
+  /// rand_prune becomes rand_prune with probability p / rand_prune and 0
+  /// otherwise (unbiased, fewer Gaussians per frame).  0 (the default)
+  /// keeps every posterior.  The generator is seeded, so runs repeat.
+  void SetRandPrune(float rand_prune, uint32 seed);
 
   /// Adds frames (T x Dim) of one GMM with its own component posteriors,
   /// frame t weighted by weights(t) (1 if null).  Returns the weighted sum
@@ -50,6 +57,8 @@ class MlltAccs {
  private:
   double beta_ = 0.0;
   std::vector<MatrixD> G_;
+  float rand_prune_ = 0.0f;
+  std::mt19937 rng_;
 };
 
 /// The MLLT auxiliary function beta log|det A| - 1/2 sum_i a_i G_i a_i^T.

@@ -27,12 +27,15 @@ int main(int argc, char *argv[]) {
         "/tmp/mllt.acc\n";
     ParseOptions po(usage);
     bool binary = true;
-    float max_fail_frac = 0.0f;
+    float max_fail_frac = 0.0f, rand_prune = 0.0f;
     SilenceWeightOptions sil;
     po.Register("binary", &binary, "Write output in binary mode");
     po.Register("max-fail-frac", &max_fail_frac,
                 "Exit with success if at most this fraction of utterances "
                 "failed");
+    po.Register("rand-prune", &rand_prune,
+                "Randomized pruning of posteriors below this value (unbiased; "
+                "Kaldi's recipes use 0.25; 0 keeps every posterior)");
     sil.Register(&po);
     po.Read(argc, argv);
     if (po.NumArgs() != 4) {
@@ -48,8 +51,9 @@ int main(int argc, char *argv[]) {
     SequentialBaseFloatMatrixReader feature_reader(feats_rspec);
     RandomAccessInt32VectorReader alignment_reader(po.GetArg(3));
     MlltAccs accs(am.Dim());
+    accs.SetRandPrune(rand_prune, 0);
     int64 num_done = 0, num_err = 0;
-    double tot_like = 0.0;
+    double tot_like = 0.0, frames = 0.0;
     std::vector<PdfFrames> groups;
     for (; !feature_reader.Done(); feature_reader.Next()) {
       const std::string &key = feature_reader.Key();
@@ -70,16 +74,18 @@ int main(int argc, char *argv[]) {
         ++num_err;
         continue;
       }
-      for (const PdfFrames &g : groups)
+      for (const PdfFrames &g : groups) {
         tot_like += accs.AccumulateFromGmm(am.GetPdf(g.pdf), g.feats,
                                            &g.weights);
+        frames += g.weights.cast<double>().sum();
+      }
       ++num_done;
     }
     bool ok = feature_reader.Close();
     LK_LOG << "Done " << num_done << " files, " << num_err << " with errors.";
     LK_LOG << "Average log-likelihood per frame "
-           << (accs.beta() > 0 ? tot_like / accs.beta() : 0.0) << " over "
-           << accs.beta() << " frames.";
+           << (frames > 0 ? tot_like / frames : 0.0) << " over " << frames
+           << " frames; statistics count " << accs.beta() << ".";
     if (num_done == 0) LK_ERR << "No utterances accumulated";
     WriteKaldiObjectAtomic(po.GetArg(4), binary,
                            [&](std::ostream &os) { accs.Write(os, binary); });
