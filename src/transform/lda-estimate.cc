@@ -11,6 +11,7 @@
 
 #include "base/log.h"
 #include "matrix/kaldi-matrix.h"
+#include "transform/transform-common.h"
 #include "util/io-funcs.h"
 
 namespace lipkit {
@@ -188,8 +189,9 @@ void LdaAccs::Write(std::ostream &os, bool binary) const {
   WriteToken(os, binary, "<SECOND_ACCS>");
   // The within-class scatter is small next to the total's mean part, so
   // storing it loses less precision when files are summed.
-  WriteKaldiMatrix(os, binary,
-                   WithinScatter(zero_acc_, first_acc_, total_second_acc_, -1.0));
+  WritePackedSymmetric(
+      os, binary,
+      WithinScatter(zero_acc_, first_acc_, total_second_acc_, -1.0));
   WriteToken(os, binary, "</LDAACCS>");
 }
 
@@ -218,7 +220,7 @@ void LdaAccs::Read(std::istream &is, bool binary, bool add) {
   ExpectToken(is, binary, "<FIRST_ACCS>");
   ReadKaldiMatrix(is, binary, &first);
   ExpectToken(is, binary, "<SECOND_ACCS>");
-  ReadKaldiMatrix(is, binary, &second);
+  ReadPackedSymmetric(is, binary, &second);
   ExpectToken(is, binary, "</LDAACCS>");
   if (zero.size() != num_classes || first.rows() != num_classes ||
       first.cols() != dim || second.rows() != dim || second.cols() != dim)

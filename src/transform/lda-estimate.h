@@ -56,8 +56,9 @@ class LdaAccs {
                 VectorD *eigenvalues) const;
 
   /// Kaldi's <LDAACCS> token layout; the second-order block holds the
-  /// within-class scatter (total minus the class means' part), as Kaldi
-  /// stores it, here as a full double matrix.  With add, sums into this
+  /// within-class scatter (total minus the class means' part) as Kaldi
+  /// stores it (packed symmetric), in double precision; Kaldi reads these
+  /// files and lipkit reads Kaldi's (float) ones.  With add, sums into this
   /// (sizes must agree; throws naming both).
   void Read(std::istream &is, bool binary, bool add);
   void Write(std::ostream &os, bool binary) const;

@@ -9,6 +9,7 @@
 
 #include "base/log.h"
 #include "matrix/kaldi-matrix.h"
+#include "transform/transform-common.h"
 #include "util/io-funcs.h"
 
 namespace lipkit {
@@ -99,7 +100,7 @@ void MlltAccs::Write(std::ostream &os, bool binary) const {
   WriteBasicType(os, binary, Dim());
   WriteToken(os, binary, "<G>");
   if (!binary) os << '\n';
-  for (const MatrixD &g : G_) WriteKaldiMatrix(os, binary, g);
+  for (const MatrixD &g : G_) WritePackedSymmetric(os, binary, g);
   WriteToken(os, binary, "</MlltAccs>");
   if (!binary) os << '\n';
 }
@@ -121,7 +122,7 @@ void MlltAccs::Read(std::istream &is, bool binary, bool add) {
   ExpectToken(is, binary, "<G>");
   for (int32 i = 0; i < dim; ++i) {
     MatrixD g;
-    ReadKaldiMatrix(is, binary, &g);
+    ReadPackedSymmetric(is, binary, &g);
     if (g.rows() != dim || g.cols() != dim)
       LK_ERR << "MLLT statistics: G_" << i << " is " << g.rows() << " x "
              << g.cols() << ", expected " << dim << " x " << dim;

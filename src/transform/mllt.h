@@ -49,8 +49,8 @@ class MlltAccs {
                                 const MatrixF &posteriors);
   void Add(const MlltAccs &other);
 
-  /// Kaldi's <MlltAccs> layout (beta, dim, <G>, the G_i as full double
-  /// matrices).  With add, sums (dimensions must agree; throws naming both).
+  /// Kaldi's <MlltAccs> layout (beta, dim, <G>, the G_i packed symmetric
+  /// in double, as Kaldi writes them).  With add, sums (dimensions must agree; throws naming both).
   void Read(std::istream &is, bool binary, bool add);
   void Write(std::ostream &os, bool binary) const;
 

@@ -121,6 +121,36 @@ TEST(SilenceWeightOptions, ParsesAndValidates) {
   EXPECT_THROW(opts.Validate(), Error);
 }
 
+TEST(PackedSymmetric, RoundTripsAndReadsKaldiText) {
+  std::mt19937 rng(8);
+  MatrixD a = Random(4, 4, &rng).cast<double>();
+  a = a * a.transpose();
+  for (bool binary : {true, false}) {
+    std::ostringstream os;
+    WritePackedSymmetric(os, binary, a);
+    std::istringstream is(os.str());
+    MatrixD b;
+    ReadPackedSymmetric(is, binary, &b);
+    EXPECT_TRUE(b.isApprox(a, binary ? 0.0 : 1e-6)) << b;
+    if (binary) {
+      // "DP " + size byte + int32 + 10 doubles.
+      EXPECT_EQ(os.str().size(), 3u + 5u + 10u * 8u);
+      std::istringstream cut(os.str().substr(0, 40));
+      EXPECT_THROW(ReadPackedSymmetric(cut, true, &b), Error);
+    }
+  }
+  // Kaldi's text form of [[1 2] [2 3]].
+  std::istringstream kaldi("[\n1 \n2 3 ]\n");
+  MatrixD c;
+  ReadPackedSymmetric(kaldi, false, &c);
+  ASSERT_EQ(c.rows(), 2);
+  EXPECT_EQ(c(0, 1), 2.0);
+  EXPECT_EQ(c(1, 0), 2.0);
+  EXPECT_EQ(c(1, 1), 3.0);
+  std::istringstream bad("[ 1 2 ]");
+  EXPECT_THROW(ReadPackedSymmetric(bad, false, &c), Error);
+}
+
 // Phones 1 and 2, three states each, pdfs 0-2 and 3-5.
 TransitionModel TwoPhoneModel() {
   HmmTopology topo = MakeStandardTopology({1, 2}, {});

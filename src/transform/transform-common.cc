@@ -9,6 +9,7 @@
 
 #include "base/log.h"
 #include "hmm/alignment-utils.h"
+#include "util/io-funcs.h"
 #include "util/kaldi-table.h"
 
 namespace lipkit {
@@ -144,6 +145,98 @@ bool GroupFramesByPdf(const TransitionModel &tm, const MatrixF &feats,
     }
   }
   return true;
+}
+
+void WritePackedSymmetric(std::ostream &os, bool binary, const MatrixD &m) {
+  LK_ASSERT(m.rows() == m.cols());
+  const int32 n = static_cast<int32>(m.rows());
+  if (binary) {
+    WriteToken(os, binary, "DP");
+    WriteBasicType(os, binary, n);
+    std::vector<double> packed;
+    packed.reserve(static_cast<size_t>(n) * (n + 1) / 2);
+    for (int32 i = 0; i < n; ++i)
+      for (int32 j = 0; j <= i; ++j) packed.push_back(m(i, j));
+    os.write(reinterpret_cast<const char *>(packed.data()),
+             static_cast<std::streamsize>(packed.size() * sizeof(double)));
+  } else if (n == 0) {
+    os << "[ ]\n";
+  } else {
+    os << "[\n";
+    for (int32 i = 0; i < n; ++i) {
+      for (int32 j = 0; j <= i; ++j) WriteBasicType(os, binary, m(i, j));
+      os << (i == n - 1 ? "]\n" : "\n");
+    }
+  }
+  if (!os.good()) LK_ERR << "Failed to write a packed symmetric matrix";
+}
+
+void ReadPackedSymmetric(std::istream &is, bool binary, MatrixD *m) {
+  if (binary) {
+    std::string token;
+    ReadToken(is, binary, &token);
+    if (token != "DP" && token != "FP")
+      LK_ERR << "Reading a packed symmetric matrix: expected FP or DP, got '"
+             << token << "'";
+    int32 n;
+    ReadBasicType(is, binary, &n);
+    if (n < 0 || n > 100000)
+      LK_ERR << "Reading a packed symmetric matrix: bad size " << n;
+    const size_t num = static_cast<size_t>(n) * (n + 1) / 2;
+    std::vector<double> packed(num);
+    if (token == "DP") {
+      is.read(reinterpret_cast<char *>(packed.data()),
+              static_cast<std::streamsize>(num * sizeof(double)));
+    } else {
+      std::vector<float> f(num);
+      is.read(reinterpret_cast<char *>(f.data()),
+              static_cast<std::streamsize>(num * sizeof(float)));
+      for (size_t k = 0; k < num; ++k) packed[k] = f[k];
+    }
+    if (static_cast<size_t>(is.gcount()) !=
+        num * (token == "DP" ? sizeof(double) : sizeof(float)))
+      LK_ERR << "Reading " << token << ": truncated: expected " << n << " x "
+             << n << " packed values (" << num << "), got end of file";
+    m->resize(n, n);
+    size_t k = 0;
+    for (int32 i = 0; i < n; ++i)
+      for (int32 j = 0; j <= i; ++j, ++k) (*m)(i, j) = (*m)(j, i) = packed[k];
+    return;
+  }
+  std::string tok;
+  if (!(is >> tok) || tok.empty() || tok[0] != '[')
+    LK_ERR << "Reading a packed symmetric matrix in text mode: expected '['";
+  std::vector<double> vals;
+  std::string rest = tok.substr(1);
+  bool closed = false;
+  while (!closed) {
+    if (rest.empty()) {
+      if (!(is >> rest))
+        LK_ERR << "Reading a packed symmetric matrix in text mode: end of "
+                  "file before ']' after " << vals.size() << " values";
+    }
+    const size_t close = rest.find(']');
+    std::string num = rest.substr(0, close);
+    if (!num.empty()) {
+      char *end = nullptr;
+      const double v = std::strtod(num.c_str(), &end);
+      if (*end != '\0')
+        LK_ERR << "Reading a packed symmetric matrix in text mode: bad "
+                  "number '" << num << "'";
+      vals.push_back(v);
+    }
+    if (close != std::string::npos) closed = true;
+    rest.clear();
+  }
+  int32 n = 0;
+  while (static_cast<size_t>(n) * (n + 1) / 2 < vals.size()) ++n;
+  if (static_cast<size_t>(n) * (n + 1) / 2 != vals.size())
+    LK_ERR << "Reading a packed symmetric matrix in text mode: " << vals.size()
+           << " values is not a triangle n (n + 1) / 2";
+  m->resize(n, n);
+  size_t k = 0;
+  for (int32 i = 0; i < n; ++i)
+    for (int32 j = 0; j <= i; ++j, ++k) (*m)(i, j) = (*m)(j, i) = vals[k];
 }
 
 bool IsTableSpecifier(const std::string &name) {

@@ -10,6 +10,8 @@
 #ifndef LIPKIT_TRANSFORM_TRANSFORM_COMMON_H_
 #define LIPKIT_TRANSFORM_TRANSFORM_COMMON_H_
 
+#include <istream>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -68,6 +70,15 @@ bool GroupFramesByPdf(const TransitionModel &tm, const MatrixF &feats,
                       const std::set<int32> &silence_phones,
                       float silence_weight, std::vector<PdfFrames> *groups,
                       std::string *error);
+
+/// Kaldi's SpMatrix encoding of a symmetric matrix: binary "DP ", int32 n,
+/// the lower triangle row by row (n (n + 1) / 2 doubles); text "[\n", row j
+/// with its j + 1 values, "]" after the last.  Only the lower triangle of m
+/// is written.
+void WritePackedSymmetric(std::ostream &os, bool binary, const MatrixD &m);
+/// Reads FP or DP (binary) or the text form into a full symmetric matrix;
+/// throws on bad or truncated input, saying what was expected.
+void ReadPackedSymmetric(std::istream &is, bool binary, MatrixD *m);
 
 /// True if `name` is an rspecifier (ark:..., scp:...), false if it is a
 /// plain rxfilename (a single object).
