@@ -119,8 +119,12 @@ double ComputeFmllrFull(double beta, const MatrixD &K,
   std::vector<Eigen::LDLT<MatrixD>> g_fact(dim);
   for (int32 i = 0; i < dim; ++i) {
     g_fact[i].compute(G[i]);
-    if (g_fact[i].info() != Eigen::Success || !g_fact[i].isPositive())
-      LK_ERR << "fMLLR: G_" << i << " is singular (too little data?)";
+    // A zero or tiny pivot (e.g. a constant feature dimension) would give
+    // infinite rows; refuse rather than write NaNs.
+    if (g_fact[i].info() != Eigen::Success || !g_fact[i].isPositive() ||
+        !(g_fact[i].rcond() > 1.0e-12))
+      LK_ERR << "fMLLR: G_" << i << " is singular (too little data, or a "
+                "constant feature dimension?)";
   }
   const MatrixD start = *w;
   MatrixD cur = *w;
@@ -149,6 +153,8 @@ double ComputeFmllrFull(double beta, const MatrixD &K,
     }
     if (objf_per_iter) objf_per_iter->push_back(FmllrAuxf(beta, K, G, cur));
   }
+  if (!cur.allFinite())
+    LK_ERR << "fMLLR: the row update gave non-finite values";
   const double objf_end = FmllrAuxf(beta, K, G, cur);
   const double impr = objf_end - objf_start;
   if (impr < 0.0 && std::abs(impr) > 1.0e-06 * std::abs(objf_start)) {

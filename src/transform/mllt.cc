@@ -153,9 +153,10 @@ void MlltUpdate(double beta, const std::vector<MatrixD> &G, int32 num_iters,
   std::vector<Eigen::LLT<MatrixD>> g_chol(dim);
   for (int32 i = 0; i < dim; ++i) {
     g_chol[i].compute(G[i]);
-    if (g_chol[i].info() != Eigen::Success)
+    if (g_chol[i].info() != Eigen::Success || !(g_chol[i].rcond() > 1.0e-12))
       LK_ERR << "MLLT update: G_" << i
-             << " is not positive definite (too little data?)";
+             << " is singular or not positive definite (too little data, or "
+                "a constant feature dimension?)";
   }
   const double start = MlltAuxf(beta, G, *a);
   if (objf_per_iter) objf_per_iter->assign(1, start);

@@ -19,6 +19,8 @@ void ComposeTransforms(const MatrixF &a, const MatrixF &b, bool b_is_affine,
   if (a.size() == 0 || b.size() == 0)
     LK_ERR << "Cannot compose empty transforms (a is " << a.rows() << " x "
            << a.cols() << ", b is " << b.rows() << " x " << b.cols() << ")";
+  if (!a.allFinite() || !b.allFinite())
+    LK_ERR << "Cannot compose transforms with NaN or infinite elements";
   if (a.cols() == b.rows()) {
     *c = (a.cast<double>() * b.cast<double>()).cast<float>();
     return;
@@ -44,6 +46,8 @@ void TransformAmMeans(const MatrixF &transform, AmDiagGmm *am) {
     LK_ERR << "Transform is " << transform.rows() << " x " << transform.cols()
            << " but the model has dimension " << dim << " (expected " << dim
            << " x " << dim << " or " << dim << " x " << dim + 1 << ")";
+  if (!transform.allFinite())
+    LK_ERR << "Transform has NaN or infinite elements";
   const MatrixD a = transform.leftCols(dim).cast<double>();
   VectorD b = VectorD::Zero(dim);
   if (transform.cols() == dim + 1) b = transform.col(dim).cast<double>();

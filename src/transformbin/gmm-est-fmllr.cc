@@ -92,7 +92,16 @@ int main(int argc, char *argv[]) {
       MatrixD w = MatrixD::Zero(dim, dim + 1);
       w.leftCols(dim).setIdentity();
       double impr = 0.0;
-      if (!accs.Update(fmllr_opts, &w, &impr, nullptr)) {
+      bool updated;
+      try {
+        updated = accs.Update(fmllr_opts, &w, &impr, nullptr);
+      } catch (const Error &e) {
+        LK_WARN << "Speaker " << key << ": " << e.message()
+                << "; no transform written";
+        ++num_err;
+        return;
+      }
+      if (!updated) {
         LK_WARN << "Speaker " << key << ": " << frames
                 << " frames, not more than --fmllr-min-count="
                 << fmllr_opts.min_count << "; writing the identity [I 0]";
