@@ -131,6 +131,43 @@ TEST(Fmllr, EmPassesWithGmmPosteriorsInvertTheMap) {
       << "estimated\n" << total << "\ntrue\n" << TrueInverse(s);
 }
 
+TEST(Fmllr, GradientVanishesAtTheEstimate) {
+  // dQ/dW = beta [A^{-T} 0] + K - [w_i G_i]_i is zero at the optimum; the
+  // finite-difference derivative of FmllrAuxf agrees with the formula.
+  const int32 dim = 3;
+  DistortedData s = MakeDistortedData(dim, 5, 5000, 6);
+  FmllrDiagGmmAccs accs(dim);
+  accs.AccumulateFromGmm(s.gmm, s.x_dist, nullptr);
+  MatrixD w = Identity(dim);
+  double impr;
+  ASSERT_TRUE(accs.Update(FmllrOptions(), &w, &impr, nullptr));
+  auto gradient = [&](const MatrixD &x) {
+    MatrixD g = accs.K();
+    g.leftCols(dim) += accs.beta() * x.leftCols(dim).inverse().transpose();
+    for (int32 i = 0; i < dim; ++i)
+      g.row(i) -= (accs.G()[i] * x.row(i).transpose()).transpose();
+    return g;
+  };
+  const MatrixD g = gradient(w);
+  // Relative to the size of its terms (beta per element): below 1e-6.
+  EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-6 * accs.beta()) << g;
+  // The formula against central differences of the auxiliary function at
+  // another point (tolerance 1e-4 relative).
+  const MatrixD x = 0.5 * (w + Identity(dim));
+  const MatrixD gx = gradient(x);
+  const double h = 1e-5;
+  for (int32 i = 0; i < dim; ++i)
+    for (int32 j = 0; j <= dim; ++j) {
+      MatrixD p = x, m = x;
+      p(i, j) += h;
+      m(i, j) -= h;
+      const double fd = (FmllrAuxf(accs.beta(), accs.K(), accs.G(), p) -
+                         FmllrAuxf(accs.beta(), accs.K(), accs.G(), m)) /
+                        (2 * h);
+      EXPECT_NEAR(fd, gx(i, j), 1e-4 * (std::abs(gx(i, j)) + accs.beta()));
+    }
+}
+
 TEST(Fmllr, TooFewFramesKeepTheIdentity) {
   const int32 dim = 3;
   DistortedData s = MakeDistortedData(dim, 4, 100, 3);

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <cmath>
 #include <random>
@@ -89,6 +90,21 @@ TEST(Mllt, RecoversKnownRotation) {
         << "iteration " << k;
   EXPECT_GT(objf[1], objf[0]);
   EXPECT_NEAR(objf.back() - objf.front(), impr, 1e-6 * std::abs(impr));
+}
+
+TEST(Mllt, GradientVanishesAtTheEstimate) {
+  // dQ/dA = beta A^{-T} - [a_i G_i]_i is zero at the optimum (below 1e-6
+  // of beta per element).
+  std::mt19937 rng(19);
+  const int32 dim = 3;
+  MlltAccs accs = MakeStats(RandomRotation(dim, &rng), 5, 5000, &rng);
+  MatrixD a = MatrixD::Identity(dim, dim);
+  double impr;
+  MlltUpdate(accs.beta(), accs.G(), 200, &a, &impr, nullptr);
+  MatrixD g = accs.beta() * a.inverse().transpose();
+  for (int32 i = 0; i < dim; ++i)
+    g.row(i) -= (accs.G()[i] * a.row(i).transpose()).transpose();
+  EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-6 * accs.beta()) << g;
 }
 
 TEST(Mllt, IdentityIsOptimalForUnrotatedData) {
