@@ -50,13 +50,18 @@ int main(int argc, char *argv[]) {
     RandomAccessInt32VectorReader alignment_reader(po.GetArg(3));
     TreeStatsAccumulator acc;
     int64 num_done = 0, num_err = 0, frames = 0;
+    Eigen::Index dim = -1;
     for (; !feature_reader.Done(); feature_reader.Next()) {
       const std::string &key = feature_reader.Key();
       const MatrixF &feats = feature_reader.Value();
-      if (feats.cols() != am.Dim())
+      // Only the model's transition model is used: the features may be
+      // new ones (LDA, fMLLR) of another dimension than the model's, as
+      // in the LDA+MLLT and SAT steps; they must agree among themselves.
+      if (dim < 0) dim = feats.cols();
+      if (feats.cols() != dim)
         LK_ERR << "Features for utterance " << key << " in " << feats_rspec
-               << " have dimension " << feats.cols() << ", the model expects "
-               << am.Dim();
+               << " have dimension " << feats.cols() << ", earlier ones "
+               << dim;
       if (!alignment_reader.HasKey(key)) {
         LK_WARN << "No alignment for utterance " << key;
         ++num_err;
