@@ -70,7 +70,7 @@ if [ "$stage" -le 1 ]; then
   echo "$0: estimating fMLLR transforms (logs: $dir/log/fmllr.1.*.log)"
   # shellcheck disable=SC2086
   $cmd JOB=1:"$nj" "$dir/log/fmllr.1.JOB.log" \
-    gmm-est-fmllr $fmllr_opts --spk2utt=ark:"$sdata/JOB/spk2utt" "$dir/final.mdl" \
+    gmm-est-fmllr $fmllr_opts --max-fail-frac="$max_fail_frac" --spk2utt=ark:"$sdata/JOB/spk2utt" "$dir/final.mdl" \
       "$sifeats" "ark:gunzip -c $dir/pre_ali.JOB.gz |" "ark:$dir/trans.JOB"
 fi
 if [ "$stage" -le 2 ]; then

@@ -81,7 +81,7 @@ incgauss=$(( (totgauss - numgauss) / max_iter_inc ))
 if [ "$stage" -le -5 ]; then
   echo "$0: accumulating LDA statistics (logs: $dir/log/lda_acc.*.log)"
   $cmd JOB=1:"$nj" "$dir/log/lda_acc.JOB.log" \
-    acc-lda $sil_opts "$alidir/final.mdl" "$splicedfeats" \
+    acc-lda --max-fail-frac="$max_fail_frac" $sil_opts "$alidir/final.mdl" "$splicedfeats" \
       "$(gmm_ali_rspec "$alidir")" "$dir/lda.JOB.acc"
   echo "$0: estimating LDA to $dim dimensions (log: $dir/log/lda_est.log)"
   $cmd "$dir/log/lda_est.log" est-lda --dim="$dim" "$dir/0.mat" "$dir"/lda.*.acc
@@ -113,7 +113,7 @@ while [ "$x" -lt "$num_iters" ]; do
     if echo " $mllt_iters " | grep -q " $x "; then
       echo "$0: estimating MLLT (logs: $dir/log/macc.$x.*.log, mupdate.$x.log)"
       $cmd JOB=1:"$nj" "$dir/log/macc.$x.JOB.log" \
-        gmm-acc-mllt $sil_opts "$dir/$x.mdl" "$feats" "$(gmm_ali_rspec "$dir")" "$dir/$x.JOB.macc"
+        gmm-acc-mllt --max-fail-frac="$max_fail_frac" $sil_opts "$dir/$x.mdl" "$feats" "$(gmm_ali_rspec "$dir")" "$dir/$x.JOB.macc"
       $cmd "$dir/log/mupdate.$x.log" est-mllt "$dir/$x.mat.new" "$dir"/$x.*.macc
       $cmd "$dir/log/transform_means.$x.log" \
         gmm-transform-means "$dir/$x.mat.new" "$dir/$x.mdl" "$dir/$x.mdl"

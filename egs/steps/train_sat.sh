@@ -81,7 +81,7 @@ if [ "$stage" -le -5 ]; then
     echo "$0: estimating fMLLR transforms from the alignments of $alidir (logs: $dir/log/fmllr.0.*.log)"
     # shellcheck disable=SC2086
     $cmd JOB=1:"$nj" "$dir/log/fmllr.0.JOB.log" \
-      gmm-est-fmllr $fmllr_opts --spk2utt=ark:"$sdata/JOB/spk2utt" "$alidir/final.mdl" \
+      gmm-est-fmllr $fmllr_opts --max-fail-frac="$max_fail_frac" --spk2utt=ark:"$sdata/JOB/spk2utt" "$alidir/final.mdl" \
         "$sifeats" "$(gmm_ali_rspec "$alidir")" "ark:$dir/trans.JOB"
   fi
 fi

@@ -141,7 +141,7 @@ gmm_tree_stats() {
   local mdl=$1 alidir=$2
   echo "$0: accumulating tree statistics (logs: $dir/log/acc_tree.*.log)"
   $cmd JOB=1:"$nj" "$dir/log/acc_tree.JOB.log" \
-    acc-tree-stats --ci-phones="$(cat "$lang/phones/context_indep.csl")" "$mdl" "$feats" \
+    acc-tree-stats --max-fail-frac="$max_fail_frac" --ci-phones="$(cat "$lang/phones/context_indep.csl")" "$mdl" "$feats" \
       "$(gmm_ali_rspec "$alidir")" "$dir/JOB.treeacc"
   $cmd "$dir/log/sum_tree_acc.log" sum-tree-stats "$dir/treeacc" "$dir"/*.treeacc
   rm "$dir"/*.treeacc
@@ -177,7 +177,7 @@ gmm_convert_ali() {
   local mdl=$1 alidir=$2
   echo "$0: converting the alignments of $alidir to the new tree (logs: $dir/log/convert.*.log)"
   $cmd JOB=1:"$nj" "$dir/log/convert.JOB.log" \
-    convert-ali "$mdl" "$dir/1.mdl" "$dir/tree" \
+    convert-ali --max-fail-frac="$max_fail_frac" "$mdl" "$dir/1.mdl" "$dir/tree" \
       "$(gmm_ali_rspec "$alidir")" "ark:| gzip -c > $dir/ali.JOB.gz"
 }
 
@@ -234,7 +234,7 @@ gmm_update_fmllr() {
   local mdl=$1 name=$2
   # shellcheck disable=SC2086
   $cmd JOB=1:"$nj" "$dir/log/$name.JOB.log" \
-    gmm-est-fmllr $fmllr_opts --spk2utt=ark:"$sdata/JOB/spk2utt" "$mdl" \
+    gmm-est-fmllr $fmllr_opts --max-fail-frac="$max_fail_frac" --spk2utt=ark:"$sdata/JOB/spk2utt" "$mdl" \
       "$feats" "$(gmm_ali_rspec "$dir")" "ark:$dir/tmp_trans.JOB" '&&' \
     compose-transforms --b-is-affine=true "ark:$dir/tmp_trans.JOB" "ark:$dir/trans.JOB" \
       "ark:$dir/composed_trans.JOB" '&&' \
