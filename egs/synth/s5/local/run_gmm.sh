@@ -24,6 +24,8 @@ tri2_gauss=5000
 tri3_leaves=800
 tri3_gauss=7000
 mono_iters=40
+learn_prons=true
+prons_min_count=2
 tri_iters=35
 usage="Usage: local/run_gmm.sh [options]
 Options (defaults in brackets):
@@ -36,6 +38,9 @@ Options (defaults in brackets):
   --seed N           corpus seed [$seed]
   --corpus D --data D --exp D   where the audio, data dirs and models go [$corpus $data $exp]
   --tri1-leaves N --tri1-gauss N  (likewise tri2, tri3; --mono-gauss N)
+  --learn-prons true|false  add the pronunciations the engines used in training
+                     utterances to the lexicon (local/learn_prons.pl) [$learn_prons]
+  --prons-min-count N  times a variant must be seen [$prons_min_count]
   --mono-iters N --tri-iters N    EM iterations [$mono_iters $tri_iters]; the triphone
                      stages realign at 2/7, 4/7 and 6/7 of them, as Kaldi's 10 20 30 of 35
 e.g.: local/run_gmm.sh --hours 0.2 --num-speakers 20"
@@ -50,6 +55,11 @@ if [ "$stage" -le 0 ]; then
   local/make_corpus.sh --nj "$nj" --seed "$seed" --num-speakers "$num_speakers" --hours "$hours" \
     "$corpus" "$data"
   local/prepare_dict.sh "$data"/{train,dev,test}/text "$data/local/dict"
+  if $learn_prons; then
+    local/learn_prons.pl --min-count "$prons_min_count" "$data/local/dict/lexicon.txt" \
+      "$data/train/text" "$data/train/phones.ctm" > "$data/local/dict/lexicon_learnt.txt"
+    mv "$data/local/dict/lexicon_learnt.txt" "$data/local/dict/lexicon.txt"
+  fi
   utils/prepare_lang.sh "$data/local/dict" '<unk>' "$data/local/lang_tmp" "$data/lang"
 fi
 if [ "$stage" -le 1 ]; then
@@ -91,13 +101,16 @@ if [ "$stage" -le 5 ]; then
 fi
 if [ "$stage" -le 6 ]; then
   stamp "stage 6: aligning the test voices with every stage and scoring against the true timings"
+  # Test data are split by speaker: no more jobs than test voices.
+  nspk=$(wc -l < "$data/test/spk2utt")
+  test_opts=(--nj $((nj < nspk ? nj : nspk)) --cmd "$cmd")
   printf 'stage\tpdfs\tgaussians\twithin_10ms\twithin_20ms\twithin_40ms\tframe_phone_acc\n' > "$exp/gmm_scores.tsv"
   for m in mono tri1 tri2 tri3; do
     out=$exp/${m}_ali_test
     if [ "$m" = tri3 ]; then
-      steps/align_fmllr.sh "${opts[@]}" "$data/test" "$data/lang" "$exp/$m" "$out"
+      steps/align_fmllr.sh "${test_opts[@]}" "$data/test" "$data/lang" "$exp/$m" "$out"
     else
-      steps/align_si.sh "${opts[@]}" "$data/test" "$data/lang" "$exp/$m" "$out"
+      steps/align_si.sh "${test_opts[@]}" "$data/test" "$data/lang" "$exp/$m" "$out"
     fi
     gunzip -c "$out"/ali.*.gz | ali-to-phones --ctm-output "$exp/$m/final.mdl" ark:- "$out/hyp.ctm"
     local/compare_alignments.pl --phones "$data/lang/phones.txt" "$data/test/phones.ctm" \
