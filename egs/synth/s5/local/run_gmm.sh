@@ -65,11 +65,12 @@ fi
 if [ "$stage" -le 1 ]; then
   stamp "stage 1: MFCC and per-speaker CMVN (logs: $exp/make_mfcc/)"
   mkdir -p "$exp/make_mfcc"
+  case "$data" in /*) absdata=$data ;; *) absdata=$PWD/$data ;; esac
   for s in train test; do
     compute-mfcc --dither=0 "scp:$data/$s/wav.scp" \
-      "ark,scp:$PWD/$data/$s/feats.ark,$data/$s/feats.scp" 2> "$exp/make_mfcc/mfcc_$s.log"
+      "ark,scp:$absdata/$s/feats.ark,$data/$s/feats.scp" 2> "$exp/make_mfcc/mfcc_$s.log"
     compute-cmvn-stats "--spk2utt=ark:$data/$s/spk2utt" "scp:$data/$s/feats.scp" \
-      "ark,scp:$PWD/$data/$s/cmvn.ark,$data/$s/cmvn.scp" 2> "$exp/make_mfcc/cmvn_$s.log"
+      "ark,scp:$absdata/$s/cmvn.ark,$data/$s/cmvn.scp" 2> "$exp/make_mfcc/cmvn_$s.log"
   done
 fi
 opts=(--nj "$nj" --cmd "$cmd")
