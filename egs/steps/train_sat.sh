@@ -53,25 +53,12 @@ alidir=$5
 dir=$6
 
 . steps/lib/gmm_common.sh
-gmm_check_files "$0" "$data/feats.scp" "$data/text" "$data/spk2utt" "$lang/topo" "$lang/words.txt" \
-  "$lang/phones/align_lexicon.int" "$lang/phones/optional_silence.int" \
-  "$lang/phones/sets.int" "$lang/phones/roots.int" "$lang/phones/context_indep.csl" \
-  "$lang/phones/silence.csl" "$alidir/final.mdl" "$alidir/ali.1.gz"
-[ "$numleaves" -ge 1 ] 2>/dev/null || { echo "$0: <num-leaves> must be a positive integer, got '$numleaves'" >&2; exit 1; }
-[ "$totgauss" -ge "$numleaves" ] 2>/dev/null || { echo "$0: <tot-gauss> must be an integer >= <num-leaves>, got '$totgauss'" >&2; exit 1; }
-gmm_check_nj "$alidir"
-
-mkdir -p "$dir/log"
-echo "$nj" > "$dir/num_jobs"
-sdata=$data/split$nj
-gmm_split_data "$data" "$nj"
+gmm_tri_setup "$data/spk2utt" "$lang/phones/silence.csl"
 gmm_copy_feat_opts "$alidir" "$dir"
 sifeats=$(gmm_feats "$dir" "$sdata")
 feats=$(gmm_add_fmllr "$sifeats" "$sdata" "$dir")
 silphones=$(cat "$lang/phones/silence.csl")
 fmllr_opts="$fmllr_opts --silence-phones=$silphones --silence-weight=$silence_weight"
-numgauss=$numleaves
-incgauss=$(( (totgauss - numgauss) / max_iter_inc ))
 
 if [ "$stage" -le -5 ]; then
   if [ -f "$alidir/trans.1" ]; then
@@ -86,10 +73,7 @@ if [ "$stage" -le -5 ]; then
   fi
 fi
 
-if [ "$stage" -le -4 ]; then gmm_tree_stats "$alidir/final.mdl" "$alidir"; fi
-if [ "$stage" -le -3 ]; then gmm_build_tree "$numleaves" "$numgauss" "$cluster_thresh"; fi
-if [ "$stage" -le -2 ]; then gmm_convert_ali "$alidir/final.mdl" "$alidir"; fi
-if [ "$stage" -le -1 ]; then gmm_text_int "$lang" "$sdata" "$nj" "$dir"; fi
+gmm_tree_stages
 
 x=1
 while [ "$x" -lt "$num_iters" ]; do

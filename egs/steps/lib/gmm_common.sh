@@ -240,3 +240,41 @@ gmm_update_fmllr() {
       "ark:$dir/composed_trans.JOB" '&&' \
     mv "$dir/composed_trans.JOB" "$dir/trans.JOB" '&&' rm "$dir/tmp_trans.JOB"
 }
+
+# gmm_tri_setup <extra-file>...: what every triphone training step does
+# after reading its six arguments ($numleaves $totgauss $data $lang $alidir
+# $dir): checks the inputs (and any extra files), the leaf and Gaussian
+# counts and the job count, then makes $dir, splits $data into $sdata and
+# sets $numgauss and $incgauss for the mixing-up schedule.
+gmm_tri_setup() {
+  gmm_check_files "$0" "$data/feats.scp" "$data/text" "$lang/topo" "$lang/words.txt" \
+    "$lang/phones/align_lexicon.int" "$lang/phones/optional_silence.int" \
+    "$lang/phones/sets.int" "$lang/phones/roots.int" "$lang/phones/context_indep.csl" \
+    "$alidir/final.mdl" "$alidir/ali.1.gz" "$@"
+  if ! [ "$numleaves" -ge 1 ] 2>/dev/null; then
+    echo "$0: <num-leaves> must be a positive integer, got '$numleaves'" >&2
+    exit 1
+  fi
+  if ! [ "$totgauss" -ge "$numleaves" ] 2>/dev/null; then
+    echo "$0: <tot-gauss> must be an integer >= <num-leaves>, got '$totgauss'" >&2
+    exit 1
+  fi
+  gmm_check_nj "$alidir"
+  mkdir -p "$dir/log"
+  echo "$nj" > "$dir/num_jobs"
+  sdata=$data/split$nj
+  gmm_split_data "$data" "$nj"
+  numgauss=$numleaves
+  incgauss=$(( (totgauss - numgauss) / max_iter_inc ))
+}
+
+# gmm_tree_stages: stages -4 to -1 of a triphone step: tree statistics on
+# $feats with the alignments of $alidir, the tree and initial model,
+# converted alignments and integer transcripts.
+gmm_tree_stages() {
+  # (if, not &&: errexit does not apply inside a function called from a list)
+  if [ "$stage" -le -4 ]; then gmm_tree_stats "$alidir/final.mdl" "$alidir"; fi
+  if [ "$stage" -le -3 ]; then gmm_build_tree "$numleaves" "$numgauss" "$cluster_thresh"; fi
+  if [ "$stage" -le -2 ]; then gmm_convert_ali "$alidir/final.mdl" "$alidir"; fi
+  if [ "$stage" -le -1 ]; then gmm_text_int "$lang" "$sdata" "$nj" "$dir"; fi
+}
