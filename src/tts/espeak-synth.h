@@ -6,16 +6,10 @@
 #include <vector>
 
 #include "base/types.h"
+#include "tts/synth-list.h"
 #include "util/options-itf.h"
 
 namespace lipkit {
-
-/// One phoneme as espeak-ng reports it: its mnemonic (as `espeak-ng -x`
-/// prints it, pauses start with '_') and where it starts in the audio.
-struct PhonemeEvent {
-  std::string phoneme;
-  int32 start_sample = 0;
-};
 
 struct EspeakSynthOptions {
   std::string voice = "en-us";  // voice name, with a variant: "en+f2" ("en" is British English)
@@ -40,7 +34,8 @@ class EspeakSynthesizer {
   int32 SampleRate() const { return sample_rate_; }
 
   /// Speaks `text` (UTF-8). `samples` gets 16-bit mono audio at SampleRate();
-  /// `events` the phonemes in order, the first starting at or after 0 and
+  /// `events` the phonemes in order (mnemonics as `espeak-ng -x` prints
+  /// them, pauses starting with '_'), the first starting at or after 0 and
   /// each before the end of the audio. Throws on an unknown voice.
   void Synthesize(const std::string &text, const EspeakSynthOptions &opts,
                   std::vector<int16> *samples,

@@ -1,2 +1,2 @@
-# ttsbin: espeak-synth (speech with phoneme timings for egs/synth).
+# ttsbin: espeak-synth and flite-synth (speech with phone timings for egs/synth).
 BIN_LIBS_ttsbin := tts feat util

@@ -48,7 +48,7 @@ export LC_ALL=C
 [ -n "$cmd" ] || cmd="$here/../utils/run.pl"
 err() { echo "make_corpus.sh: $*" >&2; exit 1; }
 [[ "$nj" =~ ^[1-9][0-9]*$ ]] || err "--nj must be a positive integer, got '$nj'"
-command -v espeak-synth > /dev/null || err "espeak-synth not on PATH (build lipkit with make, then . ./path.sh)"
+for b in espeak-synth flite-synth; do command -v "$b" > /dev/null || err "$b not on PATH (build lipkit with make, then . ./path.sh)"; done
 for t in $text_files; do [ -f "$t" ] || err "text file $t not found (install fortunes-min)"; done
 if awk -v h="$hours" 'BEGIN { exit !(h > 0) }'; then
   utts_per_speaker="$(awk -v h="$hours" -v n="$num_speakers" 'BEGIN { u = h * 3600 / (3.0 * n); print (u < 1) ? 1 : int(u + 0.999) }')"
@@ -59,48 +59,26 @@ mkdir -p "$plan" "$corpus/log" "$corpus/timings"
 "$here/make_text.pl" --seed "$seed" $text_files > "$plan/sentences.txt"
 "$here/make_plan.pl" --seed "$seed" --num-speakers "$num_speakers" --utts-per-speaker "$utts_per_speaker" \
   --first-speaker "$first_speaker" --first-sentence "$first_sentence" "$plan/sentences.txt" "$plan"
-awk '{ print $1 }' "$plan/speakers.txt" > "$plan/speaker_list"
+# Speakers to jobs, longest first, each to the least loaded job (LPT), so
+# that no job waits on a late slow voice. Cost: words times the engine's
+# time per word (flite's clustergen voices slt, awb, rms take about 8 times
+# espeak-ng's or the diphone kal16's), plus a start-up of about 40 words.
+jobs=$(( nj < num_speakers ? nj : num_speakers ))
+rm -f "$plan"/job.*.spk "$corpus"/timings/*.txt "$corpus"/timings/*.dur
+awk 'NR == FNR { f[$1] = ($2 == "flite" && $3 != "kal16" && $3 != "kal") ? 8 : 1; next }
+     { c[$2] += (NF - 5) * f[$2] } END { for (s in c) print s, c[s] + 40 }' "$plan/speakers.txt" "$plan/utts.txt" |
+  sort -k2,2nr -k1,1 |
+  awk -v nj="$jobs" -v plan="$plan" '{ b = 1; for (j = 2; j <= nj; j++) if (load[j] < load[b]) b = j
+       load[b] += $2; print $1 > (plan "/job." b ".spk") }'
 start="$(date +%s.%N)"
 # shellcheck disable=SC2086
-$cmd --max-jobs-run "$nj" JOB=1:"$num_speakers" "$corpus/log/synth.JOB.log" \
+$cmd --max-jobs-run "$nj" JOB=1:"$jobs" "$corpus/log/synth.JOB.log" \
   "$here/synth_speaker.sh" --noise "$noise" --reverb "$reverb" --audio-48k "$audio_48k" \
-  "$plan" JOB "$corpus/wav" "$corpus/timings/JOB.txt"
+  --durations-out "$corpus/timings/JOB.dur" "$plan" "$plan/job.JOB.spk" "$corpus/wav" "$corpus/timings/JOB.txt"
 elapsed="$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')"
 
-wav16="$(cd "$corpus/wav/16k" && pwd)"
-# Phone ids for the frame archives: <eps> 0, SIL 1, the 39 ARPAbet phones 2..40.
 mkdir -p "$data"
-cat "$here/espeak_to_arpabet.txt" "$here/flite_to_arpabet.txt" | sed 's/\(^\|\s\)#\s.*//' |
-  awk '!/^#/ && NF > 1 { for (i = 2; i <= NF; i++) if ($i != "-" && $i != "SIL") print $i }' | sort -u |
-  awk 'BEGIN { print "<eps> 0"; print "SIL 1" } { print $1, NR + 1 }' > "$data/phones.txt"
-for set in train dev test; do
-  d="$data/$set"
-  awk -v s="$set" '$5 == s { print $1 }' "$plan/speakers.txt" > "$plan/$set.spk"
-  if [ ! -s "$plan/$set.spk" ]; then echo "make_corpus.sh: no $set speakers" >&2; rm -rf "$d"; continue; fi
-  mkdir -p "$d"
-  awk 'NR == FNR { want[$1] = 1; next } ($2 in want)' "$plan/$set.spk" "$plan/utts.txt" | sort > "$plan/$set.utts"
-  awk '{ print $1, $2 }' "$plan/$set.utts" > "$d/utt2spk"
-  awk '{ printf "%s", $1; for (i = 6; i <= NF; i++) printf " %s", $i; print "" }' "$plan/$set.utts" > "$d/text"
-  awk -v w="$wav16" '{ print $1, w "/" $1 ".wav" }' "$plan/$set.utts" > "$d/wav.scp"
-  awk 'NR == FNR { want[$1] = 1; next } ($1 in want) { print $1, $4 }' "$plan/$set.spk" "$plan/speakers.txt" | sort > "$d/spk2gender"
-  "$here/../utils/utt2spk_to_spk2utt.pl" "$d/utt2spk" | sort > "$d/spk2utt"
-  awk '{ print $2 }' "$d/wav.scp" | xargs soxi -D | paste -d ' ' <(awk '{ print $1 }' "$d/wav.scp") - > "$d/utt2dur"
-  : > "$d/phones.ctm"
-  while read -r spk; do
-    j="$(grep -n -x -F "$spk" "$plan/speaker_list" | cut -d: -f1)"
-    engine="$(awk -v s="$spk" '$1 == s { print $2 }' "$plan/speakers.txt")"
-    "$here/timings_to_ctm.pl" "$here/${engine}_to_arpabet.txt" < "$corpus/timings/$j.txt" >> "$d/phones.ctm"
-  done < "$plan/$set.spk"
-  sort -k1,1 -s "$d/phones.ctm" -o "$d/phones.ctm"
-  "$here/ctm_to_phone_frames.pl" "$data/phones.txt" "$d/utt2dur" "$d/phones.ctm" > "$d/phone_frames.ark"
-  "$here/../utils/validate_data_dir.sh" "$d"
-  if "$audio_48k"; then
-    "$here/../utils/copy_data_dir.sh" "$d" "${d}_48k" 2> /dev/null
-    wav48="$(cd "$corpus/wav/48k" && pwd)"
-    awk -v w="$wav48" '{ print $1, w "/" $1 ".wav" }' "$d/wav.scp" > "${d}_48k/wav.scp"
-    cp "$d/phones.ctm" "$d/phone_frames.ark" "${d}_48k/"
-  fi
-done
-total="$(for set in train dev test; do if [ -f "$data/$set/utt2dur" ]; then cat "$data/$set/utt2dur"; fi; done |
-  awk '{ s += $2 } END { printf "%.1f", s }')"
+wav48=""
+if "$audio_48k"; then wav48="$(cd "$corpus/wav/48k" && pwd)"; fi
+total="$("$here/make_data_dirs.pl" --wav48-dir "$wav48" "$plan" "$corpus/timings" "$(cd "$corpus/wav/16k" && pwd)" "$data")"
 echo "make_corpus.sh: $num_speakers speakers, $(wc -l < "$plan/utts.txt") utterances, $total s of audio in $elapsed s of synthesis ($(awk -v a="$total" -v b="$elapsed" 'BEGIN { printf "%.0f", a / b }')x real time, --nj $nj)" >&2

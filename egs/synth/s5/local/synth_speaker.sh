@@ -1,82 +1,101 @@
 #!/usr/bin/env bash
-# local/synth_speaker.sh: speaks one speaker's utterances of a corpus plan
-# (see local/make_plan.pl) and writes 16 kHz (and optionally 48 kHz) wavs and
-# engine phone timings ("<utt> <end> <phone> <start> ...", seconds).
+# local/synth_speaker.sh: speaks the utterances of one or more speakers of a
+# corpus plan (see local/make_plan.pl) and writes 16 kHz (and optionally
+# 48 kHz) wavs, engine phone timings ("<utt> <end> <phone> <start> ...",
+# seconds) and the 16 kHz durations ("<utt> <seconds>", as utt2dur).
+# Each speaker is one synthesizer process for all its utterances
+# (espeak-synth or flite-synth, which write the wavs and timings themselves);
+# only --noise and --reverb add sox runs per utterance.
 set -euo pipefail
 noise=false
 reverb=false
 audio_48k=false
-usage="Usage: local/synth_speaker.sh [options] <plan-dir> <speaker-or-line> <wav-dir> <timings-out>
+durations_out=""
+usage="Usage: local/synth_speaker.sh [options] <plan-dir> <speakers> <wav-dir> <timings-out>
+<speakers> is a speaker, a line number of <plan-dir>/speakers.txt, or a file
+listing speakers (or line numbers), one a line.
 Options:
-  --noise true      add white noise at the utterance's SNR (plan column 5)
-  --reverb true     add room reverberation (sox reverb; the length stays)
-  --audio-48k true  also write <wav-dir>/48k/<utt>.wav
+  --noise true           add white noise at the utterance's SNR (plan column 5)
+  --reverb true          add room reverberation (sox reverb; the length stays)
+  --audio-48k true       also write <wav-dir>/48k/<utt>.wav
+  --durations-out FILE   write '<utt> <seconds>' of the 16 kHz audio to FILE
 e.g.: local/synth_speaker.sh exp/plan fl-slt corpus/wav exp/timings/fl-slt.txt"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
 if [ $# -ne 4 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
-plan="$1"; spk="$2"; wavdir="$3"; out="$4"
+plan="$1"; spk_arg="$2"; wavdir="$3"; out="$4"
 err() { echo "synth_speaker.sh: $*" >&2; exit 1; }
-# A number is a line of speakers.txt (so that run.pl's JOB can name one).
-read -r name engine voice _ _ _ _ < <(awk -v s="$spk" '$1 == s || NR "" == s' "$plan/speakers.txt") ||
-  err "speaker $spk is not in $plan/speakers.txt"
-spk="$name"
 mkdir -p "$wavdir/16k" "$(dirname "$out")"
 if "$audio_48k"; then mkdir -p "$wavdir/48k"; fi
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-awk -v s="$spk" '$2 == s' "$plan/utts.txt" > "$tmp/utts"
-[ -s "$tmp/utts" ] || err "speaker $spk has no utterances in $plan/utts.txt"
+if [ -f "$spk_arg" ]; then cp "$spk_arg" "$tmp/want"; else printf '%s\n' "$spk_arg" > "$tmp/want"; fi
+# One pass over the plan: the speakers (a number is a line of speakers.txt,
+# so that run.pl's JOB can name one) and, per speaker, the engine's text list
+# "<utt> <rate> <pitch> <text>". The engines get lowercase text: in capitals
+# they spell some words out.
+awk -v tmp="$tmp" 'FILENAME == ARGV[1] { want[$1] = ++nw; next }
+  FILENAME == ARGV[2] { if (($1 in want) || ((FNR "") in want)) { k = ($1 in want) ? $1 : FNR ""
+      spk[want[k]] = $1; print $1, $2, $3 > (tmp "/speakers"); found[k] = 1; name[$1] = 1 } next }
+  $2 in name { printf "%s %s %s", $1, $3, $4 > (tmp "/" $2 ".lines")
+    for (i = 6; i <= NF; i++) printf " %s", tolower($i) > (tmp "/" $2 ".lines")
+    print "" > (tmp "/" $2 ".lines"); print $1, $5 > (tmp "/" $2 ".snr") }
+  END { for (k in want) if (!(k in found)) { print k; exit 1 } }' \
+  "$tmp/want" "$plan/speakers.txt" "$plan/utts.txt" > "$tmp/missing" ||
+  err "speaker $(cat "$tmp/missing") is not in $plan/speakers.txt"
 
-# The engines get lowercase text: in capitals they spell some words out.
-if [ "$engine" = espeak ]; then
-  awk '{ printf "%s %s %s", $1, $3, $4; for (i = 6; i <= NF; i++) printf " %s", tolower($i); print "" }' \
-    "$tmp/utts" > "$tmp/lines"
-  # Dry speech is written at its final rates directly; noise and reverb work
-  # on the synthesizer's own 22050 Hz.
-  if "$noise" || "$reverb"; then
-    espeak-synth --voice="$voice" --sample-rate=22050 "$tmp/lines" "$tmp" > "$tmp/events"
-  else
-    espeak-synth --voice="$voice" --sample-rate=16000 "$tmp/lines" "$wavdir/16k" > "$tmp/events"
-    if "$audio_48k"; then espeak-synth --voice="$voice" --sample-rate=48000 "$tmp/lines" "$wavdir/48k" > /dev/null; fi
+: > "$tmp/events"
+: > "$tmp/durations"
+while read -r spk engine voice; do
+  [ -s "$tmp/$spk.lines" ] || err "speaker $spk has no utterances in $plan/utts.txt"
+  case "$engine" in
+    espeak) synth=espeak-synth; own_rate=22050 ;;
+    flite) synth=flite-synth; own_rate=16000 ;;
+    *) err "speaker $spk: unknown engine $engine in $plan/speakers.txt" ;;
+  esac
+  if ! "$noise" && ! "$reverb"; then
+    # Dry speech goes straight to its final rates, both from one synthesis.
+    if "$audio_48k"; then
+      "$synth" --voice="$voice" --sample-rate=16000 --sample-rate-2=48000 "$tmp/$spk.lines" \
+        "$wavdir/16k" "$wavdir/48k" >> "$tmp/events" || err "$synth failed for $spk"
+    else
+      "$synth" --voice="$voice" --sample-rate=16000 "$tmp/$spk.lines" "$wavdir/16k" >> "$tmp/events" ||
+        err "$synth failed for $spk"
+    fi
+    echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/$spk.lines") utterances" >&2
+    continue
   fi
-  awk '{ printf "%s %.5f", $1, $2 / $3; for (i = 4; i < NF; i += 2) printf " %s %.5f", $i, $(i + 1) / $3; print "" }' \
-    "$tmp/events" > "$tmp/timings"
-else
-  : > "$tmp/timings"
-  while read -r utt _ rate pitch _ words; do
-    text="$(printf '%s' "$words" | tr 'A-Z' 'a-z')"
-    flite -voice "$voice" --setf duration_stretch="$rate" --setf int_f0_target_mean="$pitch" \
-      -t "$text" -psdur -o "$tmp/$utt.wav" > "$tmp/ps" || err "flite failed on $utt"
-    # -psdur prints "phone:end-time" pairs; each phone starts where the one
-    # before ended. The diphone voice (kal16) stops its audio halfway through
-    # the final pause, so the last phone ends where the audio does.
-    tr ' ' '\n' < "$tmp/ps" | awk -v u="$utt" -v len="$(soxi -D "$tmp/$utt.wav")" -F: 'NF == 2 { ph[++n] = $1; e[n] = $2 }
-      END { end = (e[n] > len) ? len : e[n]; printf "%s %s", u, end
-            s = 0; for (i = 1; i <= n; i++) { printf " %s %s", ph[i], s; s = e[i] } print "" }' >> "$tmp/timings"
-  done < "$tmp/utts"
-fi
+  # Room and noise work on the synthesizer's own rate, then 16 kHz (and
+  # 48 kHz). sox -R makes the noise repeatable.
+  "$synth" --voice="$voice" --sample-rate="$own_rate" "$tmp/$spk.lines" "$tmp" >> "$tmp/events" ||
+    err "$synth failed for $spk"
+  while read -r utt snr; do
+    in="$tmp/$utt.wav"
+    [ -f "$in" ] || err "no audio was made for $utt"
+    if "$reverb"; then
+      # sox's reverb keeps the input length (the tail past the end is cut).
+      sox -R "$in" "$tmp/r.wav" reverb 40 50 60; mv "$tmp/r.wav" "$in"
+    fi
+    if "$noise"; then
+      rms="$(sox "$in" -n stat 2>&1 | awk '/^RMS +amplitude/ { print $3 }')"
+      # uniform white noise of amplitude v has RMS v / sqrt(3)
+      vol="$(awk -v r="$rms" -v s="$snr" 'BEGIN { printf "%.6f", r * sqrt(3) / 10 ^ (s / 20) }')"
+      sox -R -n -r "$own_rate" -b 16 -c 1 "$tmp/n.wav" synth "$(soxi -s "$in")s" whitenoise vol "$vol"
+      sox -R -m -v 1 "$in" -v 1 "$tmp/n.wav" "$tmp/m.wav"; mv "$tmp/m.wav" "$in"
+    fi
+    if "$audio_48k"; then sox -R "$in" -r 48000 -b 16 -c 1 "$wavdir/48k/$utt.wav" rate -v; fi
+    if [ "$own_rate" = 16000 ]; then mv "$in" "$wavdir/16k/$utt.wav"
+    else sox -R "$in" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v; fi
+    printf '%s %s\n' "$utt" "$(soxi -D "$wavdir/16k/$utt.wav")" >> "$tmp/durations"
+  done < "$tmp/$spk.snr"
+  echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/$spk.lines") utterances" >&2
+done < "$tmp/speakers"
 
-# Room and noise, then 16 kHz (and 48 kHz). sox -R makes the noise repeatable.
-while read -r utt _ _ _ snr _; do
-  if [ "$engine" = espeak ] && ! "$noise" && ! "$reverb"; then continue; fi
-  in="$tmp/$utt.wav"
-  [ -f "$in" ] || err "no audio was made for $utt"
-  if "$reverb"; then
-    # sox's reverb keeps the input length (the tail past the end is cut).
-    sox -R "$in" "$tmp/r.wav" reverb 40 50 60; mv "$tmp/r.wav" "$in"
-  fi
-  if "$noise"; then
-    rms="$(sox "$in" -n stat 2>&1 | awk '/^RMS +amplitude/ { print $3 }')"
-    # uniform white noise of amplitude v has RMS v / sqrt(3)
-    vol="$(awk -v r="$rms" -v s="$snr" 'BEGIN { printf "%.6f", r * sqrt(3) / 10 ^ (s / 20) }')"
-    sox -R -n -r "$(soxi -r "$in")" -b 16 -c 1 "$tmp/n.wav" synth "$(soxi -s "$in")s" whitenoise vol "$vol"
-    sox -R -m -v 1 "$in" -v 1 "$tmp/n.wav" "$tmp/m.wav"; mv "$tmp/m.wav" "$in"
-  fi
-  if "$audio_48k"; then sox -R "$in" -r 48000 -b 16 -c 1 "$wavdir/48k/$utt.wav" rate -v; fi
-  # flite's voices speak at 16 kHz already.
-  if [ "$(soxi -r "$in")" = 16000 ]; then mv "$in" "$wavdir/16k/$utt.wav"
-  else sox -R "$in" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v; fi
-done < "$tmp/utts"
+# Synthesizer lines "<utt> <num-samples> <rate> (<phone> <start-sample>)..."
+# to seconds. The 16 kHz length of dry speech is what libsoxr gives,
+# round(n * 16000 / rate) samples; with noise or reverb soxi measured it.
+awk -v dry="$( ! "$noise" && ! "$reverb" && echo 1)" -v durs="$tmp/durations" '{
+    printf "%s %.5f", $1, $2 / $3; for (i = 4; i < NF; i += 2) printf " %s %.5f", $i, $(i + 1) / $3; print ""
+    if (dry) printf "%s %.6f\n", $1, int($2 * 16000 / $3 + 0.5) / 16000 >> durs }' "$tmp/events" > "$tmp/timings"
 cp "$tmp/timings" "$out"
-echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/utts") utterances" >&2
+if [ -n "$durations_out" ]; then cp "$tmp/durations" "$durations_out"; fi

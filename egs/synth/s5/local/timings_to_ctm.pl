@@ -9,23 +9,30 @@
 # it, and a phone mapped to k ARPAbet phones is split into k equal parts.
 use strict;
 use warnings;
-my $usage = "Usage: timings_to_ctm.pl <map> < timings > phones.ctm\n" .
-  "e.g.: local/timings_to_ctm.pl local/espeak_to_arpabet.txt < exp/timings.txt > data/train/phones.ctm\n";
-if (@ARGV != 1 || $ARGV[0] =~ m/^-/) { print STDERR $usage; exit 1; }
-open(my $th, '<', $ARGV[0]) or do { print STDERR "timings_to_ctm.pl: cannot open $ARGV[0]: $!\n"; exit 1; };
-my %map;
-while (my $l = <$th>) {
-  $l =~ s/(^|\s)#\s.*//;
-  next if $l =~ m/^#/ || $l !~ m/\S/;
-  my ($e, @a) = split ' ', $l;
-  $map{$e} = [grep { $_ ne '-' } @a];
+# The functions are also used by local/make_data_dirs.pl (require).
+
+# Reads a phone map: engine phone -> [ARPAbet phones] ([] for "-").
+sub read_phone_map {
+  my ($file) = @_;
+  open(my $th, '<', $file) or die "timings_to_ctm.pl: cannot open $file: $!\n";
+  my %map;
+  while (my $l = <$th>) {
+    $l =~ s/(^|\s)#\s.*//;
+    next if $l =~ m/^#/ || $l !~ m/\S/;
+    my ($e, @a) = split ' ', $l;
+    $map{$e} = [grep { $_ ne '-' } @a];
+  }
+  return \%map;
 }
-my $bad = 0;
-LINE: while (my $l = <STDIN>) {
+
+# One timings line to CTM lines ("<utt> 1 <start> <dur> <phone>\n"); dies
+# with a message naming the utterance on a bad line. $mapname names the map.
+sub timings_to_ctm {
+  my ($map, $mapname, $l) = @_;
   my ($utt, $end, @pt) = split ' ', $l;
-  next unless defined $utt;
+  return () unless defined $utt;
   if (!defined $end || $end !~ m/^\d*\.?\d+$/ || @pt % 2) {
-    print STDERR "timings_to_ctm.pl: line $.: expected '<utt> <end> (<phone> <start>)...'\n"; $bad = 1; next;
+    die "expected '<utt> <end> (<phone> <start>)...'\n";
   }
   my @seg;    # [phone, start, end] in milliseconds
   my $end_ms = int($end * 1000 + 0.5);
@@ -34,13 +41,12 @@ LINE: while (my $l = <STDIN>) {
     my $e = $i + 2 < @pt ? $pt[$i + 3] : $end;
     my ($s_ms, $e_ms) = (int($s * 1000 + 0.5), int($e * 1000 + 0.5));
     if ($e_ms < $s_ms || $e_ms > $end_ms) {
-      print STDERR "timings_to_ctm.pl: utterance $utt: phone $ph at $s..$e is out of order or past the end $end\n";
-      $bad = 1; next LINE;
+      die "utterance $utt: phone $ph at $s..$e is out of order or past the end $end\n";
     }
     my @arpa;
     if ($ph =~ m/^_/) { @arpa = ('SIL'); }
-    elsif (exists $map{$ph}) { @arpa = @{$map{$ph}}; }
-    else { print STDERR "timings_to_ctm.pl: utterance $utt: phone '$ph' is not in $ARGV[0]\n"; $bad = 1; next LINE; }
+    elsif (exists $map->{$ph}) { @arpa = @{$map->{$ph}}; }
+    else { die "utterance $utt: phone '$ph' is not in $mapname\n"; }
     if (!@arpa) {    # no phone of its own: its time goes to the phone before
       if (@seg) { $seg[-1][2] = $e_ms; } else { push @seg, ['SIL', $s_ms, $e_ms]; }
       next;
@@ -59,6 +65,26 @@ LINE: while (my $l = <STDIN>) {
     push @out, [@$s];
   }
   $out[-1][2] = $end_ms;
-  printf "%s 1 %.3f %.3f %s\n", $utt, $_->[1] / 1000, ($_->[2] - $_->[1]) / 1000, $_->[0] for @out;
+  return map { sprintf("%s 1 %.3f %.3f %s\n", $utt, $_->[1] / 1000, ($_->[2] - $_->[1]) / 1000, $_->[0]) } @out;
 }
-exit $bad;
+
+sub timings_to_ctm_main {
+  my $usage = "Usage: timings_to_ctm.pl <map> < timings > phones.ctm\n" .
+    "e.g.: local/timings_to_ctm.pl local/espeak_to_arpabet.txt < exp/timings.txt > data/train/phones.ctm\n";
+  if (@ARGV != 1 || $ARGV[0] =~ m/^-/) { print STDERR $usage; exit 1; }
+  my $map = eval { read_phone_map($ARGV[0]) } or do { print STDERR $@; exit 1; };
+  my $bad = 0;
+  while (my $l = <STDIN>) {
+    my @ctm = eval { timings_to_ctm($map, $ARGV[0], $l) };
+    if ($@) {
+      my $m = $@;
+      $m = "line $.: $m" if $m =~ m/^expected/;
+      print STDERR "timings_to_ctm.pl: $m"; $bad = 1; next;
+    }
+    print @ctm;
+  }
+  exit $bad;
+}
+
+timings_to_ctm_main() unless caller;
+1;

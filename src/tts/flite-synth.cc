@@ -1,0 +1,163 @@
+// tts/flite-synth.cc
+#include "tts/flite-synth.h"
+
+#include <flite/flite.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "base/log.h"
+
+// The voices' registration functions (libflite_cmu_us_*.so); flite's headers
+// do not declare them, its own main() declares them the same way.
+extern "C" {
+cst_voice *register_cmu_us_slt(const char *voxdir);
+void unregister_cmu_us_slt(cst_voice *v);
+cst_voice *register_cmu_us_awb(const char *voxdir);
+void unregister_cmu_us_awb(cst_voice *v);
+cst_voice *register_cmu_us_rms(const char *voxdir);
+void unregister_cmu_us_rms(cst_voice *v);
+cst_voice *register_cmu_us_kal16(const char *voxdir);
+void unregister_cmu_us_kal16(cst_voice *v);
+cst_voice *register_cmu_us_kal(const char *voxdir);
+void unregister_cmu_us_kal(cst_voice *v);
+}
+
+namespace lipkit {
+
+namespace {
+
+std::atomic<bool> g_in_use{false};
+
+struct VoiceEntry {
+  const char *name;
+  cst_voice *(*reg)(const char *);
+  void (*unreg)(cst_voice *);
+};
+
+const VoiceEntry kVoices[] = {
+    {"slt", register_cmu_us_slt, unregister_cmu_us_slt},
+    {"awb", register_cmu_us_awb, unregister_cmu_us_awb},
+    {"rms", register_cmu_us_rms, unregister_cmu_us_rms},
+    {"kal16", register_cmu_us_kal16, unregister_cmu_us_kal16},
+    {"kal", register_cmu_us_kal, unregister_cmu_us_kal},
+};
+
+const VoiceEntry *FindVoice(const std::string &name) {
+  for (const VoiceEntry &v : kVoices)
+    if (name == v.name) return &v;
+  return nullptr;
+}
+
+}  // namespace
+
+struct FliteSynthesizer::Voice {
+  const VoiceEntry *entry = nullptr;
+  cst_voice *voice = nullptr;
+  float own_f0_mean = 0;
+};
+
+void FliteSynthOptions::Register(OptionsItf *opts) {
+  opts->Register("voice", &voice, "flite voice: slt, awb, rms, kal16 (16 kHz) or kal (8 kHz)");
+  opts->Register("duration-stretch", &duration_stretch,
+                 "flite's duration_stretch: 1 is the voice's own rate, above 1 slower (0.25..4)");
+  opts->Register("f0-mean", &f0_mean,
+                 "mean pitch in Hz (flite's int_f0_target_mean, 40..500); 0 keeps the voice's own");
+}
+
+std::string FliteSynthOptions::ToString() const {
+  std::ostringstream os;
+  os << "voice=" << voice << " duration-stretch=" << duration_stretch << " f0-mean=" << f0_mean;
+  return os.str();
+}
+
+void FliteSynthOptions::Validate() const {
+  if (FindVoice(voice) == nullptr) {
+    std::ostringstream names;
+    for (const VoiceEntry &v : kVoices) names << ' ' << v.name;
+    LK_ERR << "flite has no voice '" << voice << "' (voices:" << names.str() << ")";
+  }
+  if (!(duration_stretch >= 0.25f && duration_stretch <= 4.0f))
+    LK_ERR << "--duration-stretch must be in 0.25..4, got " << duration_stretch;
+  if (!(f0_mean == 0 || (f0_mean >= 40 && f0_mean <= 500)))
+    LK_ERR << "--f0-mean must be 0 (the voice's own) or in 40..500 Hz, got " << f0_mean;
+}
+
+FliteSynthesizer::FliteSynthesizer() {
+  if (g_in_use.exchange(true)) LK_ERR << "only one FliteSynthesizer may exist at a time";
+  flite_init();
+}
+
+FliteSynthesizer::~FliteSynthesizer() {
+  for (auto &kv : voices_) {
+    kv.second->entry->unreg(kv.second->voice);
+    delete kv.second;
+  }
+  g_in_use = false;
+}
+
+std::vector<std::string> FliteSynthesizer::VoiceNames() {
+  std::vector<std::string> names;
+  for (const VoiceEntry &v : kVoices) names.push_back(v.name);
+  return names;
+}
+
+FliteSynthesizer::Voice *FliteSynthesizer::GetVoice(const std::string &name) {
+  auto it = voices_.find(name);
+  if (it != voices_.end()) return it->second;
+  const VoiceEntry *entry = FindVoice(name);
+  if (entry == nullptr) LK_ERR << "flite has no voice '" << name << "'";
+  cst_voice *v = entry->reg(nullptr);
+  if (v == nullptr) LK_ERR << "flite could not load voice '" << name << "'";
+  Voice *voice = new Voice;
+  voice->entry = entry;
+  voice->voice = v;
+  // Remembered so that --f0-mean=0 gives the voice's own.
+  voice->own_f0_mean = get_param_float(v->features, "int_f0_target_mean", 100);
+  voices_[name] = voice;
+  return voice;
+}
+
+int32 FliteSynthesizer::Synthesize(const std::string &text, const FliteSynthOptions &opts,
+                                   std::vector<int16> *samples,
+                                   std::vector<PhonemeEvent> *events) {
+  opts.Validate();
+  samples->clear();
+  events->clear();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) LK_ERR << "the text is empty";
+  Voice *voice = GetVoice(opts.voice);
+  // What `flite --setf` does: the features go on the voice, so both are set
+  // for every utterance.
+  flite_feat_set_float(voice->voice->features, "duration_stretch", opts.duration_stretch);
+  flite_feat_set_float(voice->voice->features, "int_f0_target_mean",
+                       opts.f0_mean > 0 ? opts.f0_mean : voice->own_f0_mean);
+  // flite's excitation for unvoiced speech draws from rand(): reseeding
+  // gives every utterance the audio the flite program makes for it alone,
+  // whatever was spoken before in this process.
+  std::srand(1);
+  cst_utterance *utt = flite_synth_text(text.c_str(), voice->voice);
+  if (utt == nullptr) LK_ERR << "flite could not synthesize '" << text << "'";
+  const cst_wave *w = utt_wave(utt);
+  if (w == nullptr || cst_wave_num_channels(w) != 1 || cst_wave_sample_rate(w) <= 0) {
+    delete_utterance(utt);
+    LK_ERR << "flite gave no mono audio for '" << text << "'";
+  }
+  const int32 rate = cst_wave_sample_rate(w);
+  const int32 n = cst_wave_num_samples(w);
+  samples->assign(cst_wave_samples(w), cst_wave_samples(w) + n);
+  double start = 0;
+  for (const cst_item *s = utt_rel_head(utt, "Segment"); s != nullptr; s = item_next(s)) {
+    PhonemeEvent e;
+    e.phoneme = item_feat_string(s, "name");
+    e.start_sample = static_cast<int32>(std::min<double>(std::floor(start * rate + 0.5), n));
+    events->push_back(e);
+    start = item_feat_float(s, "end");
+  }
+  delete_utterance(utt);
+  if (events->empty()) LK_ERR << "flite gave no phones for '" << text << "'";
+  return rate;
+}
+
+}  // namespace lipkit

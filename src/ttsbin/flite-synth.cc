@@ -1,0 +1,59 @@
+// ttsbin/flite-synth.cc
+#include <iostream>
+#include <string>
+
+#include "base/log.h"
+#include "tts/flite-synth.h"
+#include "tts/synth-list.h"
+#include "util/parse-options.h"
+
+int main(int argc, char *argv[]) {
+  try {
+    using namespace lipkit;
+    const char *usage =
+        "Speaks each line of a text list with flite (in process, one voice load for the\n"
+        "whole list), writing 16-bit mono WAV files <wav-dir>/<utt>.wav at --sample-rate\n"
+        "(resampled by libsoxr where it is not the voice's own 16000 Hz), with a second\n"
+        "directory also <wav-dir-2>/<utt>.wav at --sample-rate-2, and, on stdout, one line\n"
+        "per utterance as espeak-synth writes it: <utt> <num-samples> <sample-rate> then\n"
+        "<phone> <start-sample> pairs in the voice's own stream (flite's phones, pauses 'pau';\n"
+        "each phone ends where the next starts, the last at the end of the audio).\n"
+        "Input lines: <utt> <duration-stretch> <f0-mean-hz> <text...>; '-' means the option.\n"
+        "Usage: flite-synth [options] <text-list-rxfilename> <wav-dir> [<wav-dir-2>]\n"
+        "e.g.: echo 'u1 - - hello world' | flite-synth --voice=slt - /tmp > timings.txt\n";
+    ParseOptions po(usage);
+    FliteSynthOptions opts;
+    opts.Register(&po);
+    int32 sample_rate = 16000, sample_rate_2 = 48000;
+    po.Register("sample-rate", &sample_rate, "sample rate of the WAV files in <wav-dir>, Hz");
+    po.Register("sample-rate-2", &sample_rate_2, "sample rate of the WAV files in <wav-dir-2>, Hz");
+    po.Read(argc, argv);
+    if (po.NumArgs() != 2 && po.NumArgs() != 3) {
+      po.PrintUsage();
+      return 1;
+    }
+    opts.Validate();
+    std::vector<WaveOutput> outputs{{sample_rate, po.GetArg(2)}};
+    if (po.NumArgs() == 3) outputs.push_back({sample_rate_2, po.GetArg(3)});
+    for (const WaveOutput &o : outputs)
+      if (o.sample_rate < 8000 || o.sample_rate > 192000)
+        LK_ERR << "--sample-rate" << (&o == &outputs[0] ? "" : "-2") << " must be in 8000..192000 Hz, got "
+               << o.sample_rate;
+    FliteSynthesizer synth;
+    SynthFunction speak = [&](const SynthLine &line, std::vector<int16> *samples,
+                              std::vector<PhonemeEvent> *events) {
+      FliteSynthOptions u = opts;
+      if (line.rate != "-") u.duration_stretch = SynthLineFloat(line.rate, "duration stretch");
+      if (line.pitch != "-") u.f0_mean = SynthLineFloat(line.pitch, "mean pitch");
+      return synth.Synthesize(line.text, u, samples, events);
+    };
+    SynthListStats st = SynthesizeList(po.GetArg(1), speak, outputs, &std::cout);
+    LK_LOG << "synthesized " << st.num_done << " utterances (" << st.seconds << " s of audio), "
+           << st.num_fail << " failed; " << opts.ToString() << ", WAV at " << sample_rate << " Hz"
+           << (outputs.size() > 1 ? " and " + std::to_string(sample_rate_2) + " Hz" : "");
+    return (st.num_fail == 0 && st.num_done > 0) ? 0 : 1;
+  } catch (const std::exception &e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  }
+}
