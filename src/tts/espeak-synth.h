@@ -22,7 +22,10 @@ struct EspeakSynthOptions {
 };
 
 /// Synthesizes text with espeak-ng. espeak-ng keeps global state, so only
-/// one EspeakSynthesizer may exist at a time (checked).
+/// one EspeakSynthesizer may exist at a time (checked). It also carries
+/// state from one utterance to the next (its echo and waveform generator
+/// continue), so an utterance's samples depend on what this process spoke
+/// before it: the same list in the same order gives the same audio.
 class EspeakSynthesizer {
  public:
   EspeakSynthesizer();

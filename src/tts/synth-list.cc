@@ -1,6 +1,8 @@
 // tts/synth-list.cc
 #include "tts/synth-list.h"
 
+#include <malloc.h>
+
 #include <ostream>
 #include <sstream>
 
@@ -13,10 +15,11 @@
 
 namespace lipkit {
 
-bool ParseSynthLine(const std::string &line, SynthLine *out) {
+bool ParseSynthLine(const std::string &line, bool voice_per_line, SynthLine *out) {
   std::istringstream is(line);
   SynthLine l;
-  if (!(is >> l.utt >> l.rate >> l.pitch) || !std::getline(is >> std::ws, l.text)) return false;
+  if (!(is >> l.utt) || (voice_per_line && !(is >> l.voice))) return false;
+  if (!(is >> l.rate >> l.pitch) || !std::getline(is >> std::ws, l.text)) return false;
   Trim(&l.text);
   if (l.text.empty()) return false;
   *out = l;
@@ -53,8 +56,16 @@ void WriteSynthWaves(const std::string &utt, const std::vector<int16> &samples,
   }
 }
 
-SynthListStats SynthesizeList(const std::string &list_rxfilename, const SynthFunction &synth,
-                              const std::vector<WaveOutput> &outputs, std::ostream *timings) {
+SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per_line,
+                              const SynthFunction &synth, const std::vector<WaveOutput> &outputs,
+                              std::ostream *timings) {
+  // Every utterance allocates and frees audio buffers of some hundred KB
+  // (the engine's stream, the resampled copies, the WAV bytes). glibc would
+  // map and unmap each one, and the page faults of touching them again took
+  // a quarter of espeak-synth's time; keeping freed memory in the heap
+  // (glibc's mallopt) lets the next utterance reuse it.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
   Input in(list_rxfilename);
   SynthListStats stats;
   std::string text;
@@ -62,9 +73,9 @@ SynthListStats SynthesizeList(const std::string &list_rxfilename, const SynthFun
   std::vector<PhonemeEvent> events;
   for (int64 n = 1; std::getline(in.Stream(), text); ++n) {
     SynthLine line;
-    if (!ParseSynthLine(text, &line)) {
-      LK_WARN << list_rxfilename << " line " << n
-              << ": expected '<utt> <rate> <pitch> <text...>', got: " << text;
+    if (!ParseSynthLine(text, voice_per_line, &line)) {
+      LK_WARN << list_rxfilename << " line " << n << ": expected '<utt> "
+              << (voice_per_line ? "<voice> " : "") << "<rate> <pitch> <text...>', got: " << text;
       ++stats.num_fail;
       continue;
     }

@@ -20,14 +20,16 @@ struct PhonemeEvent {
   int32 start_sample = 0;
 };
 
-/// One line of a synthesis list: "<utt> <rate> <pitch> <text...>". Rate and
-/// pitch are the engine's own units, kept as text; "-" means the option.
+/// One line of a synthesis list: "<utt> <rate> <pitch> <text...>", or with a
+/// voice per line "<utt> <voice> <rate> <pitch> <text...>". Rate and pitch
+/// are the engine's own units, kept as text; "-" means the option (for the
+/// voice too).
 struct SynthLine {
-  std::string utt, rate, pitch, text;
+  std::string utt, voice = "-", rate, pitch, text;
 };
 
-/// Splits a list line; false if it has fewer than four fields.
-bool ParseSynthLine(const std::string &line, SynthLine *out);
+/// Splits a list line; false if a field or the text is missing.
+bool ParseSynthLine(const std::string &line, bool voice_per_line, SynthLine *out);
 
 /// A number field of a list line (rate or pitch); throws naming `what` if
 /// it is not one.
@@ -63,9 +65,11 @@ struct SynthListStats {
 /// "<utt> <num-samples> <sample-rate> (<phoneme> <start-sample>)...", counted
 /// in the synthesizer's own stream. A line that fails (bad format, engine
 /// error, unwritable file) is a warning naming the list, line and utterance,
-/// and is counted; the others go on.
-SynthListStats SynthesizeList(const std::string &list_rxfilename, const SynthFunction &synth,
-                              const std::vector<WaveOutput> &outputs, std::ostream *timings);
+/// and is counted; the others go on. Sets glibc's malloc to keep freed
+/// memory (see the .cc): meant for a program's main loop.
+SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per_line,
+                              const SynthFunction &synth, const std::vector<WaveOutput> &outputs,
+                              std::ostream *timings);
 
 }  // namespace lipkit
 

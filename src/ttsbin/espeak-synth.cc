@@ -17,7 +17,8 @@ int main(int argc, char *argv[]) {
         "synthesis), and, on stdout, one line per utterance: <utt> <num-samples> <sample-rate>\n"
         "then <phoneme> <start-sample> pairs, counted in the synthesizer's own 22050 Hz stream\n"
         "(espeak-ng mnemonics; pauses start with '_').\n"
-        "Input lines: <utt> <rate-wpm> <pitch 0..99> <text...>; rate or pitch '-' means the option.\n"
+        "Input lines: <utt> <rate-wpm> <pitch 0..99> <text...>; rate or pitch '-' means the option;\n"
+        "with --voice-per-line: <utt> <voice> <rate-wpm> <pitch> <text...> (many voices, one process).\n"
         "Usage: espeak-synth [options] <text-list-rxfilename> <wav-dir> [<wav-dir-2>]\n"
         "e.g.: echo 'u1 - - hello world' | espeak-synth --voice=en+f2 - /tmp > timings.txt\n";
     ParseOptions po(usage);
@@ -26,6 +27,9 @@ int main(int argc, char *argv[]) {
     int32 sample_rate = 16000, sample_rate_2 = 48000;
     po.Register("sample-rate", &sample_rate, "sample rate of the WAV files in <wav-dir>, Hz");
     po.Register("sample-rate-2", &sample_rate_2, "sample rate of the WAV files in <wav-dir-2>, Hz");
+    bool voice_per_line = false;
+    po.Register("voice-per-line", &voice_per_line,
+                "list lines name their voice: <utt> <voice> <rate> <pitch> <text...> ('-' for --voice)");
     po.Read(argc, argv);
     if (po.NumArgs() != 2 && po.NumArgs() != 3) {
       po.PrintUsage();
@@ -42,12 +46,13 @@ int main(int argc, char *argv[]) {
     SynthFunction speak = [&](const SynthLine &line, std::vector<int16> *samples,
                               std::vector<PhonemeEvent> *events) {
       EspeakSynthOptions u = opts;
+      if (line.voice != "-") u.voice = line.voice;
       if (line.rate != "-") u.rate = SynthLineInt(line.rate, "rate");
       if (line.pitch != "-") u.pitch = SynthLineInt(line.pitch, "pitch");
       synth.Synthesize(line.text, u, samples, events);
       return synth.SampleRate();
     };
-    SynthListStats st = SynthesizeList(po.GetArg(1), speak, outputs, &std::cout);
+    SynthListStats st = SynthesizeList(po.GetArg(1), voice_per_line, speak, outputs, &std::cout);
     LK_LOG << "synthesized " << st.num_done << " utterances (" << st.seconds << " s of audio), "
            << st.num_fail << " failed; " << opts.ToString() << ", WAV at " << sample_rate << " Hz"
            << (outputs.size() > 1 ? " and " + std::to_string(sample_rate_2) + " Hz" : "");

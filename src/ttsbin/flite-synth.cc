@@ -18,7 +18,8 @@ int main(int argc, char *argv[]) {
         "per utterance as espeak-synth writes it: <utt> <num-samples> <sample-rate> then\n"
         "<phone> <start-sample> pairs in the voice's own stream (flite's phones, pauses 'pau';\n"
         "each phone ends where the next starts, the last at the end of the audio).\n"
-        "Input lines: <utt> <duration-stretch> <f0-mean-hz> <text...>; '-' means the option.\n"
+        "Input lines: <utt> <duration-stretch> <f0-mean-hz> <text...>; '-' means the option;\n"
+        "with --voice-per-line: <utt> <voice> <duration-stretch> <f0-mean-hz> <text...>.\n"
         "Usage: flite-synth [options] <text-list-rxfilename> <wav-dir> [<wav-dir-2>]\n"
         "e.g.: echo 'u1 - - hello world' | flite-synth --voice=slt - /tmp > timings.txt\n";
     ParseOptions po(usage);
@@ -27,6 +28,9 @@ int main(int argc, char *argv[]) {
     int32 sample_rate = 16000, sample_rate_2 = 48000;
     po.Register("sample-rate", &sample_rate, "sample rate of the WAV files in <wav-dir>, Hz");
     po.Register("sample-rate-2", &sample_rate_2, "sample rate of the WAV files in <wav-dir-2>, Hz");
+    bool voice_per_line = false;
+    po.Register("voice-per-line", &voice_per_line,
+                "list lines name their voice: <utt> <voice> <rate> <pitch> <text...> ('-' for --voice)");
     po.Read(argc, argv);
     if (po.NumArgs() != 2 && po.NumArgs() != 3) {
       po.PrintUsage();
@@ -43,11 +47,12 @@ int main(int argc, char *argv[]) {
     SynthFunction speak = [&](const SynthLine &line, std::vector<int16> *samples,
                               std::vector<PhonemeEvent> *events) {
       FliteSynthOptions u = opts;
+      if (line.voice != "-") u.voice = line.voice;
       if (line.rate != "-") u.duration_stretch = SynthLineFloat(line.rate, "duration stretch");
       if (line.pitch != "-") u.f0_mean = SynthLineFloat(line.pitch, "mean pitch");
       return synth.Synthesize(line.text, u, samples, events);
     };
-    SynthListStats st = SynthesizeList(po.GetArg(1), speak, outputs, &std::cout);
+    SynthListStats st = SynthesizeList(po.GetArg(1), voice_per_line, speak, outputs, &std::cout);
     LK_LOG << "synthesized " << st.num_done << " utterances (" << st.seconds << " s of audio), "
            << st.num_fail << " failed; " << opts.ToString() << ", WAV at " << sample_rate << " Hz"
            << (outputs.size() > 1 ? " and " + std::to_string(sample_rate_2) + " Hz" : "");

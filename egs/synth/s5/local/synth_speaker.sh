@@ -3,9 +3,9 @@
 # corpus plan (see local/make_plan.pl) and writes 16 kHz (and optionally
 # 48 kHz) wavs, engine phone timings ("<utt> <end> <phone> <start> ...",
 # seconds) and the 16 kHz durations ("<utt> <seconds>", as utt2dur).
-# Each speaker is one synthesizer process for all its utterances
-# (espeak-synth or flite-synth, which write the wavs and timings themselves);
-# only --noise and --reverb add sox runs per utterance.
+# The synthesizers (espeak-synth, flite-synth) speak whole lists in one
+# process and write the wavs and timings themselves; only --noise and
+# --reverb add sox runs per utterance.
 set -euo pipefail
 noise=false
 reverb=false
@@ -31,45 +31,50 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 if [ -f "$spk_arg" ]; then cp "$spk_arg" "$tmp/want"; else printf '%s\n' "$spk_arg" > "$tmp/want"; fi
 # One pass over the plan: the speakers (a number is a line of speakers.txt,
-# so that run.pl's JOB can name one) and, per speaker, the engine's text list
-# "<utt> <rate> <pitch> <text>". The engines get lowercase text: in capitals
-# they spell some words out.
-awk -v tmp="$tmp" 'FILENAME == ARGV[1] { want[$1] = ++nw; next }
-  FILENAME == ARGV[2] { if (($1 in want) || ((FNR "") in want)) { k = ($1 in want) ? $1 : FNR ""
-      spk[want[k]] = $1; print $1, $2, $3 > (tmp "/speakers"); found[k] = 1; name[$1] = 1 } next }
-  $2 in name { printf "%s %s %s", $1, $3, $4 > (tmp "/" $2 ".lines")
-    for (i = 6; i <= NF; i++) printf " %s", tolower($i) > (tmp "/" $2 ".lines")
-    print "" > (tmp "/" $2 ".lines"); print $1, $5 > (tmp "/" $2 ".snr") }
-  END { for (k in want) if (!(k in found)) { print k; exit 1 } }' \
-  "$tmp/want" "$plan/speakers.txt" "$plan/utts.txt" > "$tmp/missing" ||
-  err "speaker $(cat "$tmp/missing") is not in $plan/speakers.txt"
+# so that run.pl's JOB can name one) and the synthesizers' text lists,
+# "<utt> <voice> <rate> <pitch> <text>": one for all flite speakers (flite
+# starts every utterance afresh, so one process serves every voice), one per
+# espeak-ng speaker (espeak-ng carries state from one utterance to the next:
+# a speaker's audio then depends on its own utterances only, not on the other
+# speakers of its job). The engines get lowercase text: in capitals they
+# spell some words out.
+awk -v tmp="$tmp" 'FILENAME == ARGV[1] { want[$1] = 1; next }
+  FILENAME == ARGV[2] { k = ($1 in want) ? $1 : FNR ""
+    if (k in want) { found[k] = 1; engine[$1] = $2; voice[$1] = $3
+      if ($2 != "espeak" && $2 != "flite") { print "speaker " $1 ": unknown engine " $2; bad = 1; exit }
+      if ($2 == "espeak") print "espeak-synth es." $1 ".lines 22050" > (tmp "/lists")
+      else if (!fl++) print "flite-synth flite.lines 16000" > (tmp "/lists") } next }
+  $2 in engine { f = tmp "/" (engine[$2] == "espeak" ? "es." $2 : "flite") ".lines"; n[$2]++
+    printf "%s %s %s %s", $1, voice[$2], $3, $4 > f
+    for (i = 6; i <= NF; i++) printf " %s", tolower($i) > f
+    print "" > f; print $1, $5, (engine[$2] == "espeak" ? 22050 : 16000) > (tmp "/snr") }
+  END { if (bad) exit 1
+        for (k in want) if (!(k in found)) { print "speaker " k " is not in " ARGV[2]; exit 1 }
+        for (s in engine) if (!(s in n)) { print "speaker " s " has no utterances in " ARGV[3]; exit 1 } }' \
+  "$tmp/want" "$plan/speakers.txt" "$plan/utts.txt" > "$tmp/missing" || err "$(cat "$tmp/missing")"
 
 : > "$tmp/events"
 : > "$tmp/durations"
-while read -r spk engine voice; do
-  [ -s "$tmp/$spk.lines" ] || err "speaker $spk has no utterances in $plan/utts.txt"
-  case "$engine" in
-    espeak) synth=espeak-synth; own_rate=22050 ;;
-    flite) synth=flite-synth; own_rate=16000 ;;
-    *) err "speaker $spk: unknown engine $engine in $plan/speakers.txt" ;;
-  esac
+while read -r synth list own_rate; do
   if ! "$noise" && ! "$reverb"; then
     # Dry speech goes straight to its final rates, both from one synthesis.
     if "$audio_48k"; then
-      "$synth" --voice="$voice" --sample-rate=16000 --sample-rate-2=48000 "$tmp/$spk.lines" \
-        "$wavdir/16k" "$wavdir/48k" >> "$tmp/events" || err "$synth failed for $spk"
+      "$synth" --voice-per-line --sample-rate=16000 --sample-rate-2=48000 "$tmp/$list" \
+        "$wavdir/16k" "$wavdir/48k" >> "$tmp/events" || err "$synth failed on $list"
     else
-      "$synth" --voice="$voice" --sample-rate=16000 "$tmp/$spk.lines" "$wavdir/16k" >> "$tmp/events" ||
-        err "$synth failed for $spk"
+      "$synth" --voice-per-line --sample-rate=16000 "$tmp/$list" "$wavdir/16k" >> "$tmp/events" ||
+        err "$synth failed on $list"
     fi
-    echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/$spk.lines") utterances" >&2
-    continue
+  else
+    # Room and noise work on the synthesizer's own rate, then 16 kHz (and
+    # 48 kHz).
+    "$synth" --voice-per-line --sample-rate="$own_rate" "$tmp/$list" "$tmp" >> "$tmp/events" ||
+      err "$synth failed on $list"
   fi
-  # Room and noise work on the synthesizer's own rate, then 16 kHz (and
-  # 48 kHz). sox -R makes the noise repeatable.
-  "$synth" --voice="$voice" --sample-rate="$own_rate" "$tmp/$spk.lines" "$tmp" >> "$tmp/events" ||
-    err "$synth failed for $spk"
-  while read -r utt snr; do
+done < "$tmp/lists"
+if "$noise" || "$reverb"; then
+  # sox -R makes the noise repeatable.
+  while read -r utt snr own_rate; do
     in="$tmp/$utt.wav"
     [ -f "$in" ] || err "no audio was made for $utt"
     if "$reverb"; then
@@ -87,9 +92,9 @@ while read -r spk engine voice; do
     if [ "$own_rate" = 16000 ]; then mv "$in" "$wavdir/16k/$utt.wav"
     else sox -R "$in" -r 16000 -b 16 -c 1 "$wavdir/16k/$utt.wav" rate -v; fi
     printf '%s %s\n' "$utt" "$(soxi -D "$wavdir/16k/$utt.wav")" >> "$tmp/durations"
-  done < "$tmp/$spk.snr"
-  echo "synth_speaker.sh: $spk ($engine $voice): $(wc -l < "$tmp/$spk.lines") utterances" >&2
-done < "$tmp/speakers"
+  done < "$tmp/snr"
+fi
+echo "synth_speaker.sh: $(tr '\n' ' ' < "$tmp/speakers")" >&2
 
 # Synthesizer lines "<utt> <num-samples> <rate> (<phone> <start-sample>)..."
 # to seconds. The 16 kHz length of dry speech is what libsoxr gives,
