@@ -53,16 +53,34 @@ const VoiceEntry *FindVoice(const std::string &name) {
 
 }  // namespace
 
+// A voice and its own settings of the two features the options change, so
+// that an option of 0 leaves the voice exactly as flite loads it.
 struct FliteSynthesizer::Voice {
   const VoiceEntry *entry = nullptr;
   cst_voice *voice = nullptr;
-  float own_f0_mean = 0;
+  bool has_f0_mean = false, has_stretch = false;
+  float own_f0_mean = 0, own_stretch = 0;
 };
+
+namespace {
+
+// Sets a voice feature to `value`, or back to the voice's own when value is 0.
+void SetOrRestore(cst_voice *v, const char *name, float value, bool has_own, float own) {
+  if (value > 0) {
+    flite_feat_set_float(v->features, name, value);
+  } else if (has_own) {
+    flite_feat_set_float(v->features, name, own);
+  } else {
+    feat_remove(v->features, name);
+  }
+}
+
+}  // namespace
 
 void FliteSynthOptions::Register(OptionsItf *opts) {
   opts->Register("voice", &voice, "flite voice: slt, awb, rms, kal16 (16 kHz) or kal (8 kHz)");
   opts->Register("duration-stretch", &duration_stretch,
-                 "flite's duration_stretch: 1 is the voice's own rate, above 1 slower (0.25..4)");
+                 "flite's duration_stretch: above 1 slower, below faster (0.25..4); 0 keeps the voice's own");
   opts->Register("f0-mean", &f0_mean,
                  "mean pitch in Hz (flite's int_f0_target_mean, 40..500); 0 keeps the voice's own");
 }
@@ -79,8 +97,8 @@ void FliteSynthOptions::Validate() const {
     for (const VoiceEntry &v : kVoices) names << ' ' << v.name;
     LK_ERR << "flite has no voice '" << voice << "' (voices:" << names.str() << ")";
   }
-  if (!(duration_stretch >= 0.25f && duration_stretch <= 4.0f))
-    LK_ERR << "--duration-stretch must be in 0.25..4, got " << duration_stretch;
+  if (!(duration_stretch == 0 || (duration_stretch >= 0.25f && duration_stretch <= 4.0f)))
+    LK_ERR << "--duration-stretch must be 0 (the voice's own) or in 0.25..4, got " << duration_stretch;
   if (!(f0_mean == 0 || (f0_mean >= 40 && f0_mean <= 500)))
     LK_ERR << "--f0-mean must be 0 (the voice's own) or in 40..500 Hz, got " << f0_mean;
 }
@@ -114,8 +132,10 @@ FliteSynthesizer::Voice *FliteSynthesizer::GetVoice(const std::string &name) {
   Voice *voice = new Voice;
   voice->entry = entry;
   voice->voice = v;
-  // Remembered so that --f0-mean=0 gives the voice's own.
-  voice->own_f0_mean = get_param_float(v->features, "int_f0_target_mean", 100);
+  voice->has_f0_mean = feat_present(v->features, "int_f0_target_mean");
+  if (voice->has_f0_mean) voice->own_f0_mean = feat_float(v->features, "int_f0_target_mean");
+  voice->has_stretch = feat_present(v->features, "duration_stretch");
+  if (voice->has_stretch) voice->own_stretch = feat_float(v->features, "duration_stretch");
   voices_[name] = voice;
   return voice;
 }
@@ -129,10 +149,11 @@ int32 FliteSynthesizer::Synthesize(const std::string &text, const FliteSynthOpti
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) LK_ERR << "the text is empty";
   Voice *voice = GetVoice(opts.voice);
   // What `flite --setf` does: the features go on the voice, so both are set
-  // for every utterance.
-  flite_feat_set_float(voice->voice->features, "duration_stretch", opts.duration_stretch);
-  flite_feat_set_float(voice->voice->features, "int_f0_target_mean",
-                       opts.f0_mean > 0 ? opts.f0_mean : voice->own_f0_mean);
+  // (or restored) for every utterance.
+  SetOrRestore(voice->voice, "duration_stretch", opts.duration_stretch, voice->has_stretch,
+               voice->own_stretch);
+  SetOrRestore(voice->voice, "int_f0_target_mean", opts.f0_mean, voice->has_f0_mean,
+               voice->own_f0_mean);
   // flite's excitation for unvoiced speech draws from rand(): reseeding
   // gives every utterance the audio the flite program makes for it alone,
   // whatever was spoken before in this process.

@@ -14,7 +14,7 @@ namespace lipkit {
 
 struct FliteSynthOptions {
   std::string voice = "slt";    // slt, awb, rms (clustergen, 16 kHz), kal16 (diphone, 16 kHz), kal (8 kHz)
-  float duration_stretch = 1;   // flite's duration_stretch: 1 the voice's own rate, 1.2 20% slower
+  float duration_stretch = 0;   // flite's duration_stretch (1.2: 20% slower); 0 keeps the voice's own
   float f0_mean = 0;            // flite's int_f0_target_mean in Hz; 0 keeps the voice's own
   void Register(OptionsItf *opts);
   void Validate() const;
