@@ -60,13 +60,15 @@ mkdir -p "$plan" "$corpus/log" "$corpus/timings"
 "$here/make_plan.pl" --seed "$seed" --num-speakers "$num_speakers" --utts-per-speaker "$utts_per_speaker" \
   --first-speaker "$first_speaker" --first-sentence "$first_sentence" "$plan/sentences.txt" "$plan"
 # Speakers to jobs, longest first, each to the least loaded job (LPT), so
-# that no job waits on a late slow voice. Cost: words times the engine's
-# time per word (flite's clustergen voices slt, awb, rms take about 8 times
-# espeak-ng's or the diphone kal16's), plus a start-up of about 40 words.
+# that no job waits on a late slow voice. Cost in espeak-ng words (measured
+# here: about 0.65 ms a word): flite's clustergen voices slt, awb and rms take
+# about 8 times as long a word, its diphone kal16 about the same; an espeak-ng
+# speaker adds its own process start (about 40 words), flite speakers share
+# one process per job.
 jobs=$(( nj < num_speakers ? nj : num_speakers ))
 rm -f "$plan"/job.*.spk "$corpus"/timings/*.txt "$corpus"/timings/*.dur
-awk 'NR == FNR { f[$1] = ($2 == "flite" && $3 != "kal16" && $3 != "kal") ? 8 : 1; next }
-     { c[$2] += (NF - 5) * f[$2] } END { for (s in c) print s, c[s] + 40 }' "$plan/speakers.txt" "$plan/utts.txt" |
+awk 'NR == FNR { f[$1] = ($2 == "flite" && $3 != "kal16" && $3 != "kal") ? 8 : 1; start[$1] = ($2 == "espeak") ? 40 : 0; next }
+     { c[$2] += (NF - 5) * f[$2] } END { for (s in c) print s, c[s] + start[s] }' "$plan/speakers.txt" "$plan/utts.txt" |
   sort -k2,2nr -k1,1 |
   awk -v nj="$jobs" -v plan="$plan" '{ b = 1; for (j = 2; j <= nj; j++) if (load[j] < load[b]) b = j
        load[b] += $2; print $1 > (plan "/job." b ".spk") }'
