@@ -97,7 +97,10 @@ void EspeakSynthesizer::Synthesize(const std::string &text, const EspeakSynthOpt
   espeak_ERROR err = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0,
                                   espeakCHARS_UTF8, nullptr, &c);
   if (err != EE_OK) LK_ERR << "espeak-ng could not synthesize '" << text << "' (error " << err << ")";
-  espeak_Synchronize();
+  // In synchronous mode espeak_Synth returns when every sample has been
+  // handed over. espeak_Synchronize is not called: it only asks espeak-ng's
+  // command thread (idle here) under a lock, which a forked child
+  // (SynthesizeList's fresh_per_voice) must not take.
   // Events and audio come from one stream; an event past the audio would
   // mean the two disagree.
   for (const PhonemeEvent &e : *events) {

@@ -119,5 +119,46 @@ TEST(SynthesizeList, TimingLinesWavsAndCountedFailures) {
   ASSERT_EQ(system(("rm -rf " + dir).c_str()), 0);
 }
 
+TEST(SynthesizeList, FreshPerVoiceGivesEachVoiceTheStartingState) {
+  const std::string dir = TempDir();
+  const std::string list = dir + "/list";
+  {
+    std::ofstream os(list);
+    os << "a v1 1 - x\n" << "b v1 1 - x\n" << "c v2 1 - x\n" << "d v1 1 - x\n" << "bad\n";
+  }
+  // A fake engine with memory: each utterance is one sample longer than the
+  // one before it in this process.
+  int32 spoken = 0;
+  SynthFunction fake = [&spoken](const SynthLine &, std::vector<int16> *samples,
+                                 std::vector<PhonemeEvent> *events) {
+    ++spoken;
+    samples->assign(spoken, 0);
+    events->assign(1, PhonemeEvent{"p", 0});
+    return 8000;
+  };
+  std::ostringstream shared;
+  SynthListStats st = SynthesizeList(list, true, fake, {{8000, dir}}, &shared);
+  EXPECT_EQ(shared.str(), "a 1 8000 p 0\nb 2 8000 p 0\nc 3 8000 p 0\nd 4 8000 p 0\n");
+  EXPECT_EQ(st.num_fail, 1);
+  // In children: runs of one voice (a b | c | d) each start from this
+  // process's state, and the parent's state is left as it was. The children
+  // write to a file descriptor, as a program's stdout is one.
+  spoken = 0;
+  const std::string out = dir + "/timings";
+  {
+    std::ofstream fresh(out);
+    st = SynthesizeList(list, true, fake, {{8000, dir}}, &fresh, true);
+  }
+  EXPECT_EQ(spoken, 0);
+  EXPECT_EQ(st.num_done, 4);
+  EXPECT_EQ(st.num_fail, 1);
+  EXPECT_DOUBLE_EQ(st.seconds, 5 / 8000.0);
+  std::ifstream in(out);
+  std::stringstream got;
+  got << in.rdbuf();
+  EXPECT_EQ(got.str(), "a 1 8000 p 0\nb 2 8000 p 0\nc 1 8000 p 0\nd 1 8000 p 0\n");
+  ASSERT_EQ(system(("rm -rf " + dir).c_str()), 0);
+}
+
 }  // namespace
 }  // namespace lipkit

@@ -2,6 +2,12 @@
 #include "tts/synth-list.h"
 
 #include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <iostream>
 
 #include <ostream>
 #include <sstream>
@@ -56,9 +62,106 @@ void WriteSynthWaves(const std::string &utt, const std::vector<int16> &samples,
   }
 }
 
+namespace {
+
+struct NumberedLine {
+  int64 n;
+  SynthLine line;
+};
+
+// Speaks lines [begin, end) and adds to *stats.
+void SpeakLines(const std::string &list_rxfilename, const std::vector<NumberedLine> &lines,
+                size_t begin, size_t end, const SynthFunction &synth,
+                const std::vector<WaveOutput> &outputs, std::ostream *timings,
+                SynthListStats *stats) {
+  std::vector<int16> samples;
+  std::vector<PhonemeEvent> events;
+  for (size_t i = begin; i < end; ++i) {
+    const SynthLine &line = lines[i].line;
+    int32 rate = 0;
+    try {
+      rate = synth(line, &samples, &events);
+      WriteSynthWaves(line.utt, samples, rate, outputs);
+    } catch (const std::exception &e) {
+      LK_WARN << list_rxfilename << " line " << lines[i].n << ": utterance " << line.utt << ": "
+              << e.what();
+      ++stats->num_fail;
+      continue;
+    }
+    *timings << line.utt << ' ' << samples.size() << ' ' << rate;
+    for (const PhonemeEvent &e : events) *timings << ' ' << e.phoneme << ' ' << e.start_sample;
+    *timings << '\n';
+    stats->seconds += static_cast<double>(samples.size()) / rate;
+    ++stats->num_done;
+  }
+}
+
+// Speaks lines [begin, end) in a child process (fork): the child starts
+// from the synthesizer as this process holds it, and whatever state the
+// lines leave in it dies with the child.
+void SpeakLinesInChild(const std::string &list_rxfilename, const std::vector<NumberedLine> &lines,
+                       size_t begin, size_t end, const SynthFunction &synth,
+                       const std::vector<WaveOutput> &outputs, std::ostream *timings,
+                       SynthListStats *stats) {
+  int fds[2];
+  if (pipe(fds) != 0) LK_ERR << "pipe failed: " << std::strerror(errno);
+  timings->flush();
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = fork();
+  if (pid < 0) LK_ERR << "fork failed: " << std::strerror(errno);
+  if (pid == 0) {
+    close(fds[0]);
+    SynthListStats st;
+    int status = 0;
+    try {
+      SpeakLines(list_rxfilename, lines, begin, end, synth, outputs, timings, &st);
+      timings->flush();
+      std::ostringstream os;
+      os.precision(17);
+      os << st.num_done << ' ' << st.num_fail << ' ' << st.seconds << '\n';
+      const std::string msg = os.str();
+      if (write(fds[1], msg.data(), msg.size()) != static_cast<ssize_t>(msg.size())) status = 1;
+    } catch (const std::exception &e) {
+      std::cerr << e.what() << '\n';
+      status = 1;
+    }
+    std::cerr.flush();
+    // No destructors, no atexit handlers: the engine belongs to the parent.
+    _exit(status);
+  }
+  close(fds[1]);
+  std::string msg;
+  char buf[256];
+  for (ssize_t k; (k = read(fds[0], buf, sizeof(buf))) != 0;) {
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    msg.append(buf, k);
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  SynthListStats st;
+  std::istringstream is(msg);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !(is >> st.num_done >> st.num_fail >> st.seconds)) {
+    LK_WARN << list_rxfilename << " lines " << lines[begin].n << ".." << lines[end - 1].n
+            << ": the process speaking them failed";
+    st = SynthListStats();
+    st.num_fail = static_cast<int32>(end - begin);
+  }
+  stats->num_done += st.num_done;
+  stats->num_fail += st.num_fail;
+  stats->seconds += st.seconds;
+}
+
+}  // namespace
+
 SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per_line,
                               const SynthFunction &synth, const std::vector<WaveOutput> &outputs,
-                              std::ostream *timings) {
+                              std::ostream *timings, bool fresh_per_voice) {
   // Every utterance allocates and frees audio buffers of some hundred KB
   // (the engine's stream, the resampled copies, the WAV bytes). glibc would
   // map and unmap each one, and the page faults of touching them again took
@@ -68,9 +171,8 @@ SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
   Input in(list_rxfilename);
   SynthListStats stats;
+  std::vector<NumberedLine> lines;
   std::string text;
-  std::vector<int16> samples;
-  std::vector<PhonemeEvent> events;
   for (int64 n = 1; std::getline(in.Stream(), text); ++n) {
     SynthLine line;
     if (!ParseSynthLine(text, voice_per_line, &line)) {
@@ -79,20 +181,16 @@ SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per
       ++stats.num_fail;
       continue;
     }
-    int32 rate = 0;
-    try {
-      rate = synth(line, &samples, &events);
-      WriteSynthWaves(line.utt, samples, rate, outputs);
-    } catch (const std::exception &e) {
-      LK_WARN << list_rxfilename << " line " << n << ": utterance " << line.utt << ": " << e.what();
-      ++stats.num_fail;
-      continue;
+    lines.push_back({n, line});
+  }
+  if (!fresh_per_voice) {
+    SpeakLines(list_rxfilename, lines, 0, lines.size(), synth, outputs, timings, &stats);
+    return stats;
+  }
+  for (size_t b = 0, e; b < lines.size(); b = e) {
+    for (e = b + 1; e < lines.size() && lines[e].line.voice == lines[b].line.voice; ++e) {
     }
-    *timings << line.utt << ' ' << samples.size() << ' ' << rate;
-    for (const PhonemeEvent &e : events) *timings << ' ' << e.phoneme << ' ' << e.start_sample;
-    *timings << '\n';
-    stats.seconds += static_cast<double>(samples.size()) / rate;
-    ++stats.num_done;
+    SpeakLinesInChild(list_rxfilename, lines, b, e, synth, outputs, timings, &stats);
   }
   return stats;
 }

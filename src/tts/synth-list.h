@@ -67,9 +67,15 @@ struct SynthListStats {
 /// error, unwritable file) is a warning naming the list, line and utterance,
 /// and is counted; the others go on. Sets glibc's malloc to keep freed
 /// memory (see the .cc): meant for a program's main loop.
+/// With fresh_per_voice, each run of consecutive lines of one voice is
+/// spoken in a child process forked from this one (the engine initialized
+/// once, here): a voice then sounds as in a process of its own, whatever
+/// was spoken before, for engines that carry state from one utterance to
+/// the next (espeak-ng), without starting the program again. The list is
+/// read whole before anything is spoken.
 SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per_line,
                               const SynthFunction &synth, const std::vector<WaveOutput> &outputs,
-                              std::ostream *timings);
+                              std::ostream *timings, bool fresh_per_voice = false);
 
 }  // namespace lipkit
 

@@ -30,6 +30,11 @@ int main(int argc, char *argv[]) {
     bool voice_per_line = false;
     po.Register("voice-per-line", &voice_per_line,
                 "list lines name their voice: <utt> <voice> <rate> <pitch> <text...> ('-' for --voice)");
+    bool fresh_voice = true;
+    po.Register("fresh-voice", &fresh_voice,
+                "with --voice-per-line, speak each run of lines of one voice in a fresh copy of the "
+                "initialized synthesizer (a forked child): espeak-ng carries state from one utterance "
+                "to the next, and this makes a voice sound as in a process of its own");
     po.Read(argc, argv);
     if (po.NumArgs() != 2 && po.NumArgs() != 3) {
       po.PrintUsage();
@@ -52,7 +57,8 @@ int main(int argc, char *argv[]) {
       synth.Synthesize(line.text, u, samples, events);
       return synth.SampleRate();
     };
-    SynthListStats st = SynthesizeList(po.GetArg(1), voice_per_line, speak, outputs, &std::cout);
+    SynthListStats st = SynthesizeList(po.GetArg(1), voice_per_line, speak, outputs, &std::cout,
+                                      voice_per_line && fresh_voice);
     LK_LOG << "synthesized " << st.num_done << " utterances (" << st.seconds << " s of audio), "
            << st.num_fail << " failed; " << opts.ToString() << ", WAV at " << sample_rate << " Hz"
            << (outputs.size() > 1 ? " and " + std::to_string(sample_rate_2) + " Hz" : "");

@@ -63,8 +63,7 @@ mkdir -p "$plan" "$corpus/log" "$corpus/timings"
 # that no job waits on a late slow voice. Cost in espeak-ng words (measured
 # here: about 0.65 ms a word): flite's clustergen voices slt, awb and rms take
 # about 8 times as long a word, its diphone kal16 about the same; an espeak-ng
-# speaker adds its own process start (about 40 words), flite speakers share
-# one process per job.
+# speaker adds the start of its fresh engine (about 40 words).
 jobs=$(( nj < num_speakers ? nj : num_speakers ))
 rm -f "$plan"/job.*.spk "$corpus"/timings/*.txt "$corpus"/timings/*.dur
 awk 'NR == FNR { f[$1] = ($2 == "flite" && $3 != "kal16" && $3 != "kal") ? 8 : 1; start[$1] = ($2 == "espeak") ? 40 : 0; next }

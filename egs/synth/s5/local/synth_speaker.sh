@@ -31,20 +31,20 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 if [ -f "$spk_arg" ]; then cp "$spk_arg" "$tmp/want"; else printf '%s\n' "$spk_arg" > "$tmp/want"; fi
 # One pass over the plan: the speakers (a number is a line of speakers.txt,
-# so that run.pl's JOB can name one) and the synthesizers' text lists,
-# "<utt> <voice> <rate> <pitch> <text>": one for all flite speakers (flite
-# starts every utterance afresh, so one process serves every voice), one per
-# espeak-ng speaker (espeak-ng carries state from one utterance to the next:
-# a speaker's audio then depends on its own utterances only, not on the other
-# speakers of its job). The engines get lowercase text: in capitals they
-# spell some words out.
+# so that run.pl's JOB can name one) and one text list per engine,
+# "<utt> <voice> <rate> <pitch> <text>", for one synthesizer process per
+# engine. flite starts every utterance afresh; espeak-ng carries state from
+# one utterance to the next, so espeak-synth speaks each voice in a fresh
+# copy of its initialized engine (--fresh-voice, its default): a speaker's
+# audio depends on its own utterances only, not on the other speakers of its
+# job. The engines get lowercase text: in capitals they spell some words out.
 awk -v tmp="$tmp" 'FILENAME == ARGV[1] { want[$1] = 1; next }
   FILENAME == ARGV[2] { k = ($1 in want) ? $1 : FNR ""
     if (k in want) { found[k] = 1; engine[$1] = $2; voice[$1] = $3
       if ($2 != "espeak" && $2 != "flite") { print "speaker " $1 ": unknown engine " $2; bad = 1; exit }
-      if ($2 == "espeak") print "espeak-synth es." $1 ".lines 22050" > (tmp "/lists")
-      else if (!fl++) print "flite-synth flite.lines 16000" > (tmp "/lists") } next }
-  $2 in engine { f = tmp "/" (engine[$2] == "espeak" ? "es." $2 : "flite") ".lines"; n[$2]++
+      if ($2 == "espeak" && !es++) print "espeak-synth espeak.lines 22050" > (tmp "/lists")
+      else if ($2 == "flite" && !fl++) print "flite-synth flite.lines 16000" > (tmp "/lists") } next }
+  $2 in engine { f = tmp "/" engine[$2] ".lines"; n[$2]++
     printf "%s %s %s %s", $1, voice[$2], $3, $4 > f
     for (i = 6; i <= NF; i++) printf " %s", tolower($i) > f
     print "" > f; print $1, $5, (engine[$2] == "espeak" ? 22050 : 16000) > (tmp "/snr") }
