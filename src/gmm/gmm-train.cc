@@ -9,6 +9,8 @@
 
 #include "gmm/gmm-train.h"
 
+#include "base/timer.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <set>
@@ -97,18 +99,32 @@ void ReadPhoneSets(const std::string &rxfilename,
 }
 
 AlignStatus AlignUtterance(const TransitionModel &trans_model,
+                           const ContextDependency &tree,
                            const AmDiagGmm &am, const Lexicon &lexicon,
                            const TrainingGraphOptions &graph_opts,
                            const AlignConfig &align_config,
                            float acoustic_scale, const MatrixF &feats,
                            const std::vector<int32> &words,
                            std::vector<int32> *alignment, double *score,
-                           bool *retried, std::string *message) {
+                           bool *retried, std::string *message,
+                           double *graph_seconds) {
   *retried = false;
   AlignGraph graph;
-  if (!BuildTrainingGraph(trans_model, lexicon, words, graph_opts, &graph,
-                          message))
-    return AlignStatus::kUnknownWord;
+  Timer timer;
+  bool built = BuildTrainingGraph(trans_model, &tree, lexicon, words,
+                                  graph_opts, &graph, message);
+  if (graph_seconds) *graph_seconds += timer.Elapsed();
+  if (!built) return AlignStatus::kUnknownWord;
+  return AlignCompiledUtterance(graph, am, align_config, acoustic_scale, feats,
+                                alignment, score, retried, message);
+}
+
+AlignStatus AlignCompiledUtterance(const AlignGraph &graph, const AmDiagGmm &am,
+                                   const AlignConfig &align_config,
+                                   float acoustic_scale, const MatrixF &feats,
+                                   std::vector<int32> *alignment, double *score,
+                                   bool *retried, std::string *message) {
+  *retried = false;
   int32 min_frames = graph.MinFrames();
   if (feats.rows() < min_frames || min_frames == 0) {
     *message = "too short for its transcript: " + std::to_string(feats.rows()) +

@@ -46,17 +46,32 @@ void ReadPhoneSets(const std::string &rxfilename,
 
 enum class AlignStatus { kOk, kUnknownWord, kTooShort, kNoPath };
 
-/// Forced alignment of one utterance: builds the graph of `words`, checks
-/// it fits in the frames, and runs Viterbi with beam and retry beam.
-/// *message explains a failure; *retried is set if the retry beam was used.
+/// Forced alignment of one utterance: builds the graph of `words` with the
+/// pdfs `tree` gives each state in its phone context, checks it fits in
+/// the frames, and runs Viterbi with beam and retry beam.  *message
+/// explains a failure; *retried is set if the retry beam was used.  If
+/// graph_seconds is not null, the time spent building the graph is added
+/// to it.
 AlignStatus AlignUtterance(const TransitionModel &trans_model,
+                           const ContextDependency &tree,
                            const AmDiagGmm &am, const Lexicon &lexicon,
                            const TrainingGraphOptions &graph_opts,
                            const AlignConfig &align_config,
                            float acoustic_scale, const MatrixF &feats,
                            const std::vector<int32> &words,
                            std::vector<int32> *alignment, double *score,
-                           bool *retried, std::string *message);
+                           bool *retried, std::string *message,
+                           double *graph_seconds = nullptr);
+
+/// Forced alignment of one utterance on a graph already built (and given
+/// its transition weights): checks the graph fits in the frames, then
+/// Viterbi with beam and retry beam.  The graph's pdfs must be the model's
+/// (CheckAlignGraph).
+AlignStatus AlignCompiledUtterance(const AlignGraph &graph, const AmDiagGmm &am,
+                                   const AlignConfig &align_config,
+                                   float acoustic_scale, const MatrixF &feats,
+                                   std::vector<int32> *alignment, double *score,
+                                   bool *retried, std::string *message);
 
 }  // namespace lipkit
 
