@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 #include "base/log.h"
 #include "util/kaldi-io.h"
@@ -139,6 +140,36 @@ AlignStatus AlignCompiledUtterance(const AlignGraph &graph, const AmDiagGmm &am,
     return AlignStatus::kNoPath;
   }
   return AlignStatus::kOk;
+}
+
+bool AlignTally::Record(const std::string &key, AlignStatus status,
+                        bool retried, float retry_beam,
+                        const std::string &message, double score,
+                        int64 num_frames) {
+  if (retried) {
+    ++num_retried_;
+    LK_WARN << "Retried utterance " << key << " with beam " << retry_beam;
+  }
+  if (status != AlignStatus::kOk) {
+    LK_WARN << "Skipping utterance " << key << ": " << message;
+    ++num_err_;
+    return false;
+  }
+  tot_like_ += score;
+  frames_ += num_frames;
+  ++num_done_;
+  return true;
+}
+
+std::string AlignTally::Summary(double seconds,
+                                const std::string &extra) const {
+  std::ostringstream os;
+  os << "Done " << num_done_ << ", errors on " << num_err_ << ", retried "
+     << num_retried_ << "; average score per frame "
+     << (frames_ ? tot_like_ / frames_ : 0.0) << " over " << frames_
+     << " frames (" << (seconds > 0 ? frames_ / seconds : 0.0)
+     << " frames per second" << extra << ").";
+  return os.str();
 }
 
 }  // namespace lipkit

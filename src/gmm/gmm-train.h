@@ -73,6 +73,30 @@ AlignStatus AlignCompiledUtterance(const AlignGraph &graph, const AmDiagGmm &am,
                                    std::vector<int32> *alignment, double *score,
                                    bool *retried, std::string *message);
 
+/// The counts an alignment program keeps over its utterances, shared by
+/// gmm-align and gmm-align-compiled: Record() logs a retry or a failure
+/// naming the utterance, Summary() is the final log line, Succeeded() the
+/// exit decision (something aligned, failures within --max-fail-frac).
+class AlignTally {
+ public:
+  /// Counts one utterance; true if it aligned (the alignment may be written).
+  bool Record(const std::string &key, AlignStatus status, bool retried,
+              float retry_beam, const std::string &message, double score,
+              int64 num_frames);
+  /// An utterance that failed before alignment (no transcript, bad graph).
+  void Fail() { ++num_err_; }
+  /// "Done N, errors on E, retried R; average score per frame ... over F
+  /// frames (X frames per second" followed by `extra` and ")."
+  std::string Summary(double seconds, const std::string &extra = "") const;
+  bool Succeeded(float max_fail_frac) const {
+    return num_done_ > 0 && num_err_ <= max_fail_frac * (num_done_ + num_err_);
+  }
+
+ private:
+  int64 num_done_ = 0, num_err_ = 0, num_retried_ = 0, frames_ = 0;
+  double tot_like_ = 0.0;
+};
+
 }  // namespace lipkit
 
 #endif  // LIPKIT_GMM_GMM_TRAIN_H_

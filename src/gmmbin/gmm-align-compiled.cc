@@ -54,14 +54,13 @@ int main(int argc, char *argv[]) {
     const std::string feats_rspec = po.GetArg(3);
     RandomAccessBaseFloatMatrixReader feature_reader(feats_rspec);
     Int32VectorWriter writer(po.GetArg(4));
-    int64 num_done = 0, num_err = 0, num_retried = 0, frames = 0;
-    double tot_like = 0.0;
+    AlignTally tally;
     Timer timer;
     for (; !graph_reader.Done(); graph_reader.Next()) {
       const std::string &key = graph_reader.Key();
       if (!feature_reader.HasKey(key)) {
         LK_WARN << "No features for utterance " << key;
-        ++num_err;
+        tally.Fail();
         continue;
       }
       const MatrixF &feats = feature_reader.Value(key);
@@ -73,7 +72,7 @@ int main(int argc, char *argv[]) {
       std::string message;
       if (!CheckAlignGraph(graph, trans_model, am.NumPdfs(), &message)) {
         LK_WARN << "Skipping utterance " << key << ": " << message;
-        ++num_err;
+        tally.Fail();
         continue;
       }
       AddTransitionWeights(trans_model, transition_scale, self_loop_scale,
@@ -84,31 +83,15 @@ int main(int argc, char *argv[]) {
       AlignStatus status =
           AlignCompiledUtterance(graph, am, align_config, acoustic_scale, feats,
                                  &ali, &score, &retried, &message);
-      if (retried) {
-        ++num_retried;
-        LK_WARN << "Retried utterance " << key << " with beam "
-                << align_config.retry_beam;
-      }
-      if (status != AlignStatus::kOk) {
-        LK_WARN << "Skipping utterance " << key << ": " << message;
-        ++num_err;
-        continue;
-      }
-      writer.Write(key, ali);
-      tot_like += score;
-      frames += feats.rows();
-      ++num_done;
+      if (tally.Record(key, status, retried, align_config.retry_beam,
+                       message, score, feats.rows()))
+        writer.Write(key, ali);
     }
     bool ok = graph_reader.Close();
     ok = writer.Close() && ok;
     double secs = timer.Elapsed();
-    LK_LOG << "Done " << num_done << ", errors on " << num_err << ", retried "
-           << num_retried << "; average score per frame "
-           << (frames ? tot_like / frames : 0.0) << " over " << frames
-           << " frames (" << (secs > 0 ? frames / secs : 0.0)
-           << " frames per second).";
-    bool within = num_err <= max_fail_frac * (num_done + num_err);
-    return (ok && num_done > 0 && within) ? 0 : 1;
+LK_LOG << tally.Summary(secs);
+    return (ok && tally.Succeeded(max_fail_frac)) ? 0 : 1;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';
     return 1;

@@ -2,6 +2,7 @@
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include <iostream>
+#include <sstream>
 
 #include "base/log.h"
 #include "base/timer.h"
@@ -60,8 +61,8 @@ int main(int argc, char *argv[]) {
     SequentialBaseFloatMatrixReader feature_reader(feats_rspec);
     RandomAccessInt32VectorReader transcript_reader(po.GetArg(5));
     Int32VectorWriter writer(po.GetArg(6));
-    int64 num_done = 0, num_err = 0, num_retried = 0, frames = 0;
-    double tot_like = 0.0, graph_secs = 0.0;
+    AlignTally tally;
+    double graph_secs = 0.0;
     Timer timer;
     for (; !feature_reader.Done(); feature_reader.Next()) {
       const std::string &key = feature_reader.Key();
@@ -72,7 +73,7 @@ int main(int argc, char *argv[]) {
                << am.Dim();
       if (!transcript_reader.HasKey(key)) {
         LK_WARN << "No transcript for utterance " << key;
-        ++num_err;
+        tally.Fail();
         continue;
       }
       std::vector<int32> ali;
@@ -83,33 +84,17 @@ int main(int argc, char *argv[]) {
           trans_model, tree, am, lexicon, graph_opts, align_config, acoustic_scale,
           feats, transcript_reader.Value(key), &ali, &score, &retried, &message,
           &graph_secs);
-      if (retried) {
-        ++num_retried;
-        LK_WARN << "Retried utterance " << key << " with beam "
-                << align_config.retry_beam;
-      }
-      if (status != AlignStatus::kOk) {
-        LK_WARN << "Skipping utterance " << key << ": " << message;
-        ++num_err;
-        continue;
-      }
-      writer.Write(key, ali);
-      tot_like += score;
-      frames += feats.rows();
-      ++num_done;
+      if (tally.Record(key, status, retried, align_config.retry_beam,
+                       message, score, feats.rows()))
+        writer.Write(key, ali);
     }
     bool ok = feature_reader.Close();
     ok = writer.Close() && ok;
     double secs = timer.Elapsed();
-    LK_LOG << "Done " << num_done << ", errors on " << num_err << ", retried "
-           << num_retried << "; average score per frame "
-           << (frames ? tot_like / frames : 0.0) << " over " << frames
-           << " frames (" << (secs > 0 ? frames / secs : 0.0)
-           << " frames per second; " << graph_secs
-           << " s building graphs).";
-    int64 total = num_done + num_err;
-    bool within = num_err <= max_fail_frac * total;
-    return (ok && num_done > 0 && within) ? 0 : 1;
+std::ostringstream extra;
+    extra << "; " << graph_secs << " s building graphs";
+    LK_LOG << tally.Summary(secs, extra.str());
+    return (ok && tally.Succeeded(max_fail_frac)) ? 0 : 1;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';
     return 1;
