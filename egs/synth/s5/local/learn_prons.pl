@@ -8,9 +8,10 @@
 # For each utterance the true phones (silence removed) are cut into one
 # segment per word, by dynamic programming over all cuts, minimising the
 # edit distance of each segment to the closest lexicon pronunciation of its
-# word. A segment that differs from every pronunciation of its word, by at
-# most --max-edit-frac of that pronunciation's length, seen --min-count
-# times or more, becomes a new pronunciation. Only training data is read,
+# word (on ties, the cut with more words said as the lexicon has them).
+# A segment that differs from every pronunciation of its word, by at most
+# --max-edit-frac of that pronunciation's length, seen --min-count times or
+# more, becomes a new pronunciation. Only training data is read,
 # so test voices are scored with what training taught.
 # Writes the lexicon (old entries and the variants, sorted) to stdout and a
 # summary to stderr.
@@ -92,6 +93,10 @@ UTT: while (my $l = <$th>) {
           my $e = edit_distance($p, \@seg);
           $c = $e if $e < $c;
         }
+        # Between cuts of equal edit distance, the one that leaves more
+        # words exactly as the lexicon has them (the differences gathered
+        # in fewer words).
+        $c = 1000 * $c + ($c > 0 ? 1 : 0);
         if ($best[$w][$j] + $c < $row[$k]) { $row[$k] = $best[$w][$j] + $c; $back[$w + 1][$k] = $j; }
       }
     }
