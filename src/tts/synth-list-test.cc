@@ -160,5 +160,25 @@ TEST(SynthesizeList, FreshPerVoiceGivesEachVoiceTheStartingState) {
   ASSERT_EQ(system(("rm -rf " + dir).c_str()), 0);
 }
 
+TEST(SynthListOptions, OutputsAndSummary) {
+  SynthListOptions o;
+  std::vector<WaveOutput> one = o.Outputs("/a", "");
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].sample_rate, 16000);
+  std::vector<WaveOutput> two = o.Outputs("/a", "/b");
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[1].sample_rate, 48000);
+  EXPECT_EQ(two[1].dir, "/b");
+  SynthListStats st;
+  st.num_done = 3;
+  st.num_fail = 1;
+  st.seconds = 2.5;
+  EXPECT_EQ(SynthListOptions::Summary(st, "voice=x", two),
+            "synthesized 3 utterances (2.5 s of audio), 1 failed; voice=x, "
+            "WAV at 16000 Hz and 48000 Hz");
+  o.sample_rate_2 = 4000;  // below 8 kHz
+  EXPECT_THROW(o.Outputs("/a", "/b"), std::exception);
+}
+
 }  // namespace
 }  // namespace lipkit

@@ -17,6 +17,7 @@
 #include "feat/wave-reader.h"
 #include "matrix/matrix-common.h"
 #include "util/kaldi-io.h"
+#include "util/options-itf.h"
 #include "util/text-utils.h"
 
 namespace lipkit {
@@ -193,6 +194,38 @@ SynthListStats SynthesizeList(const std::string &list_rxfilename, bool voice_per
     SpeakLinesInChild(list_rxfilename, lines, b, e, synth, outputs, timings, &stats);
   }
   return stats;
+}
+
+void SynthListOptions::Register(OptionsItf *opts) {
+  opts->Register("sample-rate", &sample_rate,
+                 "sample rate of the WAV files in <wav-dir>, Hz");
+  opts->Register("sample-rate-2", &sample_rate_2,
+                 "sample rate of the WAV files in <wav-dir-2>, Hz");
+  opts->Register("voice-per-line", &voice_per_line,
+                 "list lines name their voice: <utt> <voice> <rate> <pitch> "
+                 "<text...> ('-' for --voice)");
+}
+
+std::vector<WaveOutput> SynthListOptions::Outputs(
+    const std::string &wav_dir, const std::string &wav_dir_2) const {
+  std::vector<WaveOutput> outputs{{sample_rate, wav_dir}};
+  if (!wav_dir_2.empty()) outputs.push_back({sample_rate_2, wav_dir_2});
+  for (const WaveOutput &o : outputs)
+    if (o.sample_rate < 8000 || o.sample_rate > 192000)
+      LK_ERR << "--sample-rate" << (&o == &outputs[0] ? "" : "-2")
+             << " must be in 8000..192000 Hz, got " << o.sample_rate;
+  return outputs;
+}
+
+std::string SynthListOptions::Summary(const SynthListStats &st,
+                                      const std::string &engine,
+                                      const std::vector<WaveOutput> &outputs) {
+  std::ostringstream os;
+  os << "synthesized " << st.num_done << " utterances (" << st.seconds
+     << " s of audio), " << st.num_fail << " failed; " << engine
+     << ", WAV at " << outputs[0].sample_rate << " Hz";
+  if (outputs.size() > 1) os << " and " << outputs[1].sample_rate << " Hz";
+  return os.str();
 }
 
 }  // namespace lipkit

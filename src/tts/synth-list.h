@@ -42,6 +42,26 @@ struct WaveOutput {
   std::string dir;
 };
 
+class OptionsItf;
+struct SynthListStats;
+
+/// The options and outputs both synthesizer programs share: the rates of
+/// <wav-dir> and the optional <wav-dir-2>, and --voice-per-line.
+struct SynthListOptions {
+  int32 sample_rate = 16000;
+  int32 sample_rate_2 = 48000;
+  bool voice_per_line = false;
+  void Register(OptionsItf *opts);
+  /// <wav-dir> at --sample-rate and, if `wav_dir_2` is not empty, at
+  /// --sample-rate-2; throws for a rate outside 8000..192000 Hz.
+  std::vector<WaveOutput> Outputs(const std::string &wav_dir,
+                                  const std::string &wav_dir_2) const;
+  /// The program's summary line: utterances, seconds, failures, the
+  /// engine's options `engine` and the WAV rates of `outputs`.
+  static std::string Summary(const SynthListStats &st, const std::string &engine,
+                             const std::vector<WaveOutput> &outputs);
+};
+
 /// Writes `samples` (16-bit, at synth_rate Hz) to each output as
 /// <dir>/<utt>.wav, resampled by libsoxr (feat/resample.h) where the rates
 /// differ; each file is written atomically. Throws if one cannot be written.

@@ -24,12 +24,8 @@ int main(int argc, char *argv[]) {
     ParseOptions po(usage);
     EspeakSynthOptions opts;
     opts.Register(&po);
-    int32 sample_rate = 16000, sample_rate_2 = 48000;
-    po.Register("sample-rate", &sample_rate, "sample rate of the WAV files in <wav-dir>, Hz");
-    po.Register("sample-rate-2", &sample_rate_2, "sample rate of the WAV files in <wav-dir-2>, Hz");
-    bool voice_per_line = false;
-    po.Register("voice-per-line", &voice_per_line,
-                "list lines name their voice: <utt> <voice> <rate> <pitch> <text...> ('-' for --voice)");
+    SynthListOptions list_opts;
+    list_opts.Register(&po);
     bool fresh_voice = true;
     po.Register("fresh-voice", &fresh_voice,
                 "with --voice-per-line, speak each run of lines of one voice in a fresh copy of the "
@@ -41,12 +37,7 @@ int main(int argc, char *argv[]) {
       return 1;
     }
     opts.Validate();
-    std::vector<WaveOutput> outputs{{sample_rate, po.GetArg(2)}};
-    if (po.NumArgs() == 3) outputs.push_back({sample_rate_2, po.GetArg(3)});
-    for (const WaveOutput &o : outputs)
-      if (o.sample_rate < 8000 || o.sample_rate > 192000)
-        LK_ERR << "--sample-rate" << (&o == &outputs[0] ? "" : "-2") << " must be in 8000..192000 Hz, got "
-               << o.sample_rate;
+    const std::vector<WaveOutput> outputs = list_opts.Outputs(po.GetArg(2), po.GetOptArg(3));
     EspeakSynthesizer synth;
     SynthFunction speak = [&](const SynthLine &line, std::vector<int16> *samples,
                               std::vector<PhonemeEvent> *events) {
@@ -57,11 +48,9 @@ int main(int argc, char *argv[]) {
       synth.Synthesize(line.text, u, samples, events);
       return synth.SampleRate();
     };
-    SynthListStats st = SynthesizeList(po.GetArg(1), voice_per_line, speak, outputs, &std::cout,
-                                      voice_per_line && fresh_voice);
-    LK_LOG << "synthesized " << st.num_done << " utterances (" << st.seconds << " s of audio), "
-           << st.num_fail << " failed; " << opts.ToString() << ", WAV at " << sample_rate << " Hz"
-           << (outputs.size() > 1 ? " and " + std::to_string(sample_rate_2) + " Hz" : "");
+    SynthListStats st = SynthesizeList(po.GetArg(1), list_opts.voice_per_line, speak, outputs, &std::cout,
+                                      list_opts.voice_per_line && fresh_voice);
+    LK_LOG << SynthListOptions::Summary(st, opts.ToString(), outputs);
     return (st.num_fail == 0 && st.num_done > 0) ? 0 : 1;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';

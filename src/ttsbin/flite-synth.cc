@@ -25,24 +25,15 @@ int main(int argc, char *argv[]) {
     ParseOptions po(usage);
     FliteSynthOptions opts;
     opts.Register(&po);
-    int32 sample_rate = 16000, sample_rate_2 = 48000;
-    po.Register("sample-rate", &sample_rate, "sample rate of the WAV files in <wav-dir>, Hz");
-    po.Register("sample-rate-2", &sample_rate_2, "sample rate of the WAV files in <wav-dir-2>, Hz");
-    bool voice_per_line = false;
-    po.Register("voice-per-line", &voice_per_line,
-                "list lines name their voice: <utt> <voice> <rate> <pitch> <text...> ('-' for --voice)");
+    SynthListOptions list_opts;
+    list_opts.Register(&po);
     po.Read(argc, argv);
     if (po.NumArgs() != 2 && po.NumArgs() != 3) {
       po.PrintUsage();
       return 1;
     }
     opts.Validate();
-    std::vector<WaveOutput> outputs{{sample_rate, po.GetArg(2)}};
-    if (po.NumArgs() == 3) outputs.push_back({sample_rate_2, po.GetArg(3)});
-    for (const WaveOutput &o : outputs)
-      if (o.sample_rate < 8000 || o.sample_rate > 192000)
-        LK_ERR << "--sample-rate" << (&o == &outputs[0] ? "" : "-2") << " must be in 8000..192000 Hz, got "
-               << o.sample_rate;
+    const std::vector<WaveOutput> outputs = list_opts.Outputs(po.GetArg(2), po.GetOptArg(3));
     FliteSynthesizer synth;
     SynthFunction speak = [&](const SynthLine &line, std::vector<int16> *samples,
                               std::vector<PhonemeEvent> *events) {
@@ -52,10 +43,8 @@ int main(int argc, char *argv[]) {
       if (line.pitch != "-") u.f0_mean = SynthLineFloat(line.pitch, "mean pitch");
       return synth.Synthesize(line.text, u, samples, events);
     };
-    SynthListStats st = SynthesizeList(po.GetArg(1), voice_per_line, speak, outputs, &std::cout);
-    LK_LOG << "synthesized " << st.num_done << " utterances (" << st.seconds << " s of audio), "
-           << st.num_fail << " failed; " << opts.ToString() << ", WAV at " << sample_rate << " Hz"
-           << (outputs.size() > 1 ? " and " + std::to_string(sample_rate_2) + " Hz" : "");
+    SynthListStats st = SynthesizeList(po.GetArg(1), list_opts.voice_per_line, speak, outputs, &std::cout);
+    LK_LOG << SynthListOptions::Summary(st, opts.ToString(), outputs);
     return (st.num_fail == 0 && st.num_done > 0) ? 0 : 1;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';
