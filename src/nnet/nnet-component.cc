@@ -16,6 +16,7 @@
 
 #include "base/log.h"
 #include "matrix/kaldi-matrix.h"
+#include "nnet/nnet-parallel.h"
 #include "util/io-funcs.h"
 #include "util/text-utils.h"
 
@@ -231,9 +232,19 @@ void UpdatableComponent<Real>::Update(const Mat &in, const Mat &out_diff,
   AccumulateGradient(in, out_diff, static_cast<Real>(opts.momentum));
   const Real lr = opts.learn_rate * learn_rate_coef_;
   if (lr != 0) {
-    if (opts.l2_penalty != 0)
-      weights_ *= static_cast<Real>(1.0 - lr * opts.l2_penalty * in.rows());
-    weights_.noalias() -= lr * weights_corr_;
+    typedef Eigen::Array<Real, Eigen::Dynamic, 1> Flat;
+    const Real decay =
+        opts.l2_penalty != 0
+            ? static_cast<Real>(1.0 - lr * opts.l2_penalty * in.rows())
+            : Real(1);
+    Real *w = weights_.data();
+    const Real *g = weights_corr_.data();
+    ParallelFor(weights_.size(), 64, 32768, [&](int64 b, int64 e) {
+      Eigen::Map<Flat> wb(w + b, e - b);
+      Eigen::Map<const Flat> gb(g + b, e - b);
+      if (decay != 1) wb *= decay;
+      wb -= lr * gb;
+    });
   }
   const Real lr_bias = opts.learn_rate * bias_learn_rate_coef_;
   if (has_bias_ && lr_bias != 0) bias_.noalias() -= lr_bias * bias_corr_;
@@ -323,11 +334,31 @@ void UpdatableComponent<Real>::WriteData(std::ostream &os, bool binary) const {
 
 // --------------------------------------------------------- AffineComponent
 
+namespace {
+/// Sets each of the `rows` rows of the dense matrix at `out` (row length
+/// v.size()) to v: the bias, as the C of the GEMM that follows.
+template <typename Real>
+void FillRows(const Vector<Real> &v, Real *out, int64 rows) {
+  const int64 cols = v.size();
+  ParallelRows(rows, cols, [&](int64 r0, int64 r1) {
+    for (int64 r = r0; r < r1; r++)
+      std::memcpy(out + r * cols, v.data(), sizeof(Real) * cols);
+  });
+}
+}  // namespace
+
 template <typename Real>
 void AffineComponent<Real>::Propagate(const Mat &in, Mat *out) const {
   LK_ASSERT(in.cols() == this->input_dim_);
-  AddMatMat<Real>(1, in, false, this->weights_, true, 0, out);
-  if (this->has_bias_) out->rowwise() += this->bias_.transpose();
+  if (!this->has_bias_) {
+    AddMatMat<Real>(1, in, false, this->weights_, true, 0, out);
+    return;
+  }
+  // The bias enters as the GEMM's C with beta = 1: one pass over the output
+  // instead of zeroing it and adding the bias after.
+  out->resize(in.rows(), this->output_dim_);
+  FillRows(this->bias_, out->data(), in.rows());
+  AddMatMat<Real>(1, in, false, this->weights_, true, 1, out);
 }
 
 template <typename Real>
@@ -397,15 +428,17 @@ void TimeFreqConvolution<Real>::Im2Col(const Mat &in) const {
   const int32 n = in.rows(), p = num_positions_, k = PatchDim();
   patches_.resize(static_cast<Eigen::Index>(n) * p, k);
   const size_t bytes = sizeof(Real) * patch_bins_;
-  for (int32 r = 0; r < n; r++) {
-    const Real *src = in.data() + static_cast<size_t>(r) * in.cols();
-    for (int32 q = 0; q < p; q++) {
-      Real *dst = patches_.data() + (static_cast<size_t>(r) * p + q) * k;
-      const Real *s = src + q * patch_step_;
-      for (int32 t = 0; t < num_frames_; t++)
-        std::memcpy(dst + t * patch_bins_, s + t * num_bins_, bytes);
+  ParallelRows(n, static_cast<int64>(p) * k, [&](int64 r0, int64 r1) {
+    for (int64 r = r0; r < r1; r++) {
+      const Real *src = in.data() + static_cast<size_t>(r) * in.cols();
+      for (int32 q = 0; q < p; q++) {
+        Real *dst = patches_.data() + (static_cast<size_t>(r) * p + q) * k;
+        const Real *s = src + q * patch_step_;
+        for (int32 t = 0; t < num_frames_; t++)
+          std::memcpy(dst + t * patch_bins_, s + t * num_bins_, bytes);
+      }
     }
-  }
+  });
 }
 
 template <typename Real>
@@ -415,10 +448,10 @@ void TimeFreqConvolution<Real>::Propagate(const Mat &in, Mat *out) const {
   const int32 rows = patches_.rows(), k = PatchDim();
   out->resize(in.rows(), this->output_dim_);
   if (rows == 0) return;
+  // Bias as the GEMM's C, beta = 1 (see AffineComponent::Propagate).
+  FillRows(this->bias_, out->data(), rows);
   Gemm<Real>(false, true, rows, num_filters_, k, 1, patches_.data(), k,
-             this->weights_.data(), k, 0, out->data(), num_filters_);
-  Eigen::Map<Mat> o(out->data(), rows, num_filters_);
-  o.rowwise() += this->bias_.transpose();
+             this->weights_.data(), k, 1, out->data(), num_filters_);
 }
 
 template <typename Real>
@@ -682,9 +715,14 @@ constexpr double kSeluAlpha = 1.6732632423543772848170429916717;
 
 // Element-wise loops with a data-dependent choice: -O2's cheap cost model
 // leaves them scalar, and Eigen 3.4's select() is never vectorised, so these
-// few kernels ask for vectorisation explicitly.
+// few kernels ask for vectorisation explicitly.  Both arms of each choice
+// are computed unconditionally (blend, not branch); GCC does that only
+// without -ftrapping-math, which these kernels do not need (no FP traps are
+// enabled anywhere).  Without it the loop stays scalar and mispredicts a
+// branch on every other element: 5% of a training epoch of the paper's AM.
 #pragma GCC push_options
-#pragma GCC optimize("tree-vectorize", "vect-cost-model=dynamic")
+#pragma GCC optimize("tree-vectorize", "vect-cost-model=dynamic", \
+                     "no-trapping-math")
 template <typename Real>
 static void SeluDerivKernel(const Real *__restrict out,
                             const Real *__restrict out_diff,
@@ -707,18 +745,27 @@ static void ReluDerivKernel(const Real *__restrict out,
 template <typename Real>
 void SeluComponent<Real>::Propagate(const Mat &in, Mat *out) const {
   const Real lambda = kSeluLambda, la = kSeluLambda * kSeluAlpha;
+  typedef Eigen::Array<Real, Eigen::Dynamic, 1> Flat;
   out->resize(in.rows(), in.cols());
-  // Branch-free: for x > 0 the exp term is la * (exp(0) - 1) = 0, and for
-  // x <= 0 the linear term is 0; min(x, 0) also keeps exp() finite.
-  out->array() = lambda * in.array().max(Real(0)) +
-                 la * (in.array().min(Real(0)).exp() - Real(1));
+  const int64 cols = in.cols();
+  ParallelRows(in.rows(), cols, [&](int64 r0, int64 r1) {
+    Eigen::Map<const Flat> x(in.data() + r0 * cols, (r1 - r0) * cols);
+    Eigen::Map<Flat> y(out->data() + r0 * cols, (r1 - r0) * cols);
+    // Branch-free: for x > 0 the exp term is la * (exp(0) - 1) = 0, and for
+    // x <= 0 the linear term is 0; min(x, 0) also keeps exp() finite.
+    y = lambda * x.max(Real(0)) + la * (x.min(Real(0)).exp() - Real(1));
+  });
 }
 
 template <typename Real>
 void SeluComponent<Real>::Backprop(const Mat &, const Mat &out,
                                    const Mat &out_diff, Mat *in_diff) const {
   in_diff->resize(out.rows(), out.cols());
-  SeluDerivKernel(out.data(), out_diff.data(), in_diff->data(), out.size());
+  const Real *y = out.data(), *dy = out_diff.data();
+  Real *dx = in_diff->data();
+  ParallelFor(out.size(), 64, 32768, [&](int64 b, int64 e) {
+    SeluDerivKernel(y + b, dy + b, dx + b, e - b);
+  });
 }
 
 template <typename Real>
@@ -767,12 +814,14 @@ void SoftmaxComponent<Real>::Propagate(const Mat &in, Mat *out) const {
   typedef Eigen::Array<Real, 1, Eigen::Dynamic> RowArray;
   out->resize(in.rows(), in.cols());
   // Row by row on contiguous memory, so every step is one vectorised pass.
-  for (Eigen::Index r = 0; r < in.rows(); r++) {
-    Eigen::Map<const RowArray> x(in.data() + r * in.cols(), in.cols());
-    Eigen::Map<RowArray> y(out->data() + r * in.cols(), in.cols());
-    y = (x - x.maxCoeff()).exp();
-    y *= Real(1) / y.sum();
-  }
+  ParallelRows(in.rows(), in.cols(), [&](int64 r0, int64 r1) {
+    for (int64 r = r0; r < r1; r++) {
+      Eigen::Map<const RowArray> x(in.data() + r * in.cols(), in.cols());
+      Eigen::Map<RowArray> y(out->data() + r * in.cols(), in.cols());
+      y = (x - x.maxCoeff()).exp();
+      y *= Real(1) / y.sum();
+    }
+  });
 }
 
 template <typename Real>
@@ -789,12 +838,14 @@ template <typename Real>
 void LogSoftmaxComponent<Real>::Propagate(const Mat &in, Mat *out) const {
   typedef Eigen::Array<Real, 1, Eigen::Dynamic> RowArray;
   out->resize(in.rows(), in.cols());
-  for (Eigen::Index r = 0; r < in.rows(); r++) {
-    Eigen::Map<const RowArray> x(in.data() + r * in.cols(), in.cols());
-    Eigen::Map<RowArray> y(out->data() + r * in.cols(), in.cols());
-    y = x - x.maxCoeff();
-    y -= std::log(y.exp().sum());
-  }
+  ParallelRows(in.rows(), in.cols(), [&](int64 r0, int64 r1) {
+    for (int64 r = r0; r < r1; r++) {
+      Eigen::Map<const RowArray> x(in.data() + r * in.cols(), in.cols());
+      Eigen::Map<RowArray> y(out->data() + r * in.cols(), in.cols());
+      y = x - x.maxCoeff();
+      y -= std::log(y.exp().sum());
+    }
+  });
 }
 
 template <typename Real>

@@ -10,8 +10,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <vector>
 
 #include "base/log.h"
+#include "nnet/nnet-parallel.h"
 #include "util/io-funcs.h"
 
 namespace lipkit {
@@ -99,43 +101,54 @@ void ComputeXent(const Matrix<Real> &output, bool log_output,
   const int32 n = output.rows(), dim = output.cols(), width = targets.ids.cols();
   LK_ASSERT(targets.ids.rows() == n && targets.weights.rows() == n &&
             targets.weights.cols() == width);
-  if (diff) {
-    if (log_output) *diff = output.array().exp().matrix();
-    else *diff = output;
-  }
+  if (diff) diff->resize(n, dim);
   // Floor for log(0): a posterior can underflow to 0 in float.
   const double kFloor = 1e-20;
-  for (int32 r = 0; r < n; r++) {
-    double wsum = 0.0, best_w = -1.0;
-    int32 best_t = -1;
-    for (int32 k = 0; k < width; k++) {
-      int32 id = targets.ids(r, k);
-      if (id < 0) continue;
-      if (id >= dim)
-        LK_ERR << "Target class " << id << " is outside the network's "
-               << dim << " outputs";
-      double w = targets.weights(r, k);
-      double logy = log_output ? static_cast<double>(output(r, id))
-                               : std::log(std::max<double>(output(r, id),
-                                                           kFloor));
-      stats->loss -= w * logy;
-      wsum += w;
-      if (w > best_w) {
-        best_w = w;
-        best_t = id;
-      }
-    }
-    Eigen::Index best_y;
-    output.row(r).maxCoeff(&best_y);
-    if (best_t >= 0 && best_y == best_t) stats->correct += 1.0;
-    stats->frames += wsum;
-    if (diff) {
-      if (wsum != 1.0) diff->row(r) *= static_cast<Real>(wsum);
+  // Rows in parallel, each row's figures kept apart and summed in row order
+  // below, so the totals do not depend on the number of threads.
+  std::vector<double> row_loss(n), row_weight(n);
+  std::vector<char> row_correct(n);
+  ParallelRows(n, dim, [&](int64 r0, int64 r1) {
+    for (int64 r = r0; r < r1; r++) {
+      double loss = 0.0, wsum = 0.0, best_w = -1.0;
+      int32 best_t = -1;
       for (int32 k = 0; k < width; k++) {
         int32 id = targets.ids(r, k);
-        if (id >= 0) (*diff)(r, id) -= targets.weights(r, k);
+        if (id < 0) continue;
+        if (id >= dim)
+          LK_ERR << "Target class " << id << " is outside the network's "
+                 << dim << " outputs";
+        double w = targets.weights(r, k);
+        double logy = log_output ? static_cast<double>(output(r, id))
+                                 : std::log(std::max<double>(output(r, id),
+                                                             kFloor));
+        loss -= w * logy;
+        wsum += w;
+        if (w > best_w) {
+          best_w = w;
+          best_t = id;
+        }
+      }
+      Eigen::Index best_y;
+      output.row(r).maxCoeff(&best_y);
+      row_correct[r] = best_t >= 0 && best_y == best_t;
+      row_loss[r] = loss;
+      row_weight[r] = wsum;
+      if (diff) {
+        if (log_output) diff->row(r) = output.row(r).array().exp().matrix();
+        else diff->row(r) = output.row(r);
+        if (wsum != 1.0) diff->row(r) *= static_cast<Real>(wsum);
+        for (int32 k = 0; k < width; k++) {
+          int32 id = targets.ids(r, k);
+          if (id >= 0) (*diff)(r, id) -= targets.weights(r, k);
+        }
       }
     }
+  });
+  for (int32 r = 0; r < n; r++) {
+    stats->loss += row_loss[r];
+    stats->frames += row_weight[r];
+    if (row_correct[r]) stats->correct += 1.0;
   }
   stats->num_frames += n;
 }

@@ -12,26 +12,67 @@
 #include <cstring>
 
 #include "base/log.h"
+#include "nnet/nnet-parallel.h"
 
 namespace lipkit {
 
-template <>
-void Gemm<float>(bool trans_a, bool trans_b, int32 m, int32 n, int32 k,
-                 float alpha, const float *a, int32 lda, const float *b,
-                 int32 ldb, float beta, float *c, int32 ldc) {
-  cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
-              trans_b ? CblasTrans : CblasNoTrans, m, n, k, alpha, a, lda, b,
-              ldb, beta, c, ldc);
+namespace {
+
+// Products below this many multiply-adds (about 20 us) run on one thread.
+constexpr int64 kTeamMinMacs = int64(1) << 20;
+// Chunks of output columns or rows are multiples of this (whole kernel
+// tiles), and at least this big.
+constexpr int64 kTeamAlign = 64;
+
+inline void BlasGemm(bool ta, bool tb, int32 m, int32 n, int32 k, float alpha,
+                     const float *a, int32 lda, const float *b, int32 ldb,
+                     float beta, float *c, int32 ldc) {
+  cblas_sgemm(CblasRowMajor, ta ? CblasTrans : CblasNoTrans,
+              tb ? CblasTrans : CblasNoTrans, m, n, k, alpha, a, lda, b, ldb,
+              beta, c, ldc);
 }
 
-template <>
-void Gemm<double>(bool trans_a, bool trans_b, int32 m, int32 n, int32 k,
-                  double alpha, const double *a, int32 lda, const double *b,
-                  int32 ldb, double beta, double *c, int32 ldc) {
-  cblas_dgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
-              trans_b ? CblasTrans : CblasNoTrans, m, n, k, alpha, a, lda, b,
-              ldb, beta, c, ldc);
+inline void BlasGemm(bool ta, bool tb, int32 m, int32 n, int32 k,
+                     double alpha, const double *a, int32 lda, const double *b,
+                     int32 ldb, double beta, double *c, int32 ldc) {
+  cblas_dgemm(CblasRowMajor, ta ? CblasTrans : CblasNoTrans,
+              tb ? CblasTrans : CblasNoTrans, m, n, k, alpha, a, lda, b, ldb,
+              beta, c, ldc);
 }
+
+}  // namespace
+
+template <typename Real>
+void Gemm(bool trans_a, bool trans_b, int32 m, int32 n, int32 k, Real alpha,
+          const Real *a, int32 lda, const Real *b, int32 ldb, Real beta,
+          Real *c, int32 ldc) {
+  if (TeamSize() == 1 || static_cast<int64>(m) * n * k < kTeamMinMacs) {
+    BlasGemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+    return;
+  }
+  // One block of C per thread, cut along its longer side, so that the
+  // operand every thread reads whole (and packs) is the smaller one.
+  if (m <= n) {
+    ParallelFor(n, kTeamAlign, kTeamAlign, [&](int64 j0, int64 j1) {
+      const Real *bj = trans_b ? b + j0 * ldb : b + j0;
+      BlasGemm(trans_a, trans_b, m, static_cast<int32>(j1 - j0), k, alpha, a,
+               lda, bj, ldb, beta, c + j0, ldc);
+    });
+  } else {
+    ParallelFor(m, kTeamAlign, kTeamAlign, [&](int64 i0, int64 i1) {
+      const Real *ai = trans_a ? a + i0 : a + i0 * lda;
+      BlasGemm(trans_a, trans_b, static_cast<int32>(i1 - i0), n, k, alpha, ai,
+               lda, b, ldb, beta, c + i0 * ldc, ldc);
+    });
+  }
+}
+
+template void Gemm<float>(bool, bool, int32, int32, int32, float,
+                          const float *, int32, const float *, int32, float,
+                          float *, int32);
+template void Gemm<double>(bool, bool, int32, int32, int32, double,
+                           const double *, int32, const double *, int32,
+                           double, double *, int32);
 
 template <typename Real>
 void AddMatMat(Real alpha, const Matrix<Real> &a, bool trans_a,
@@ -62,10 +103,12 @@ template void AddMatMat<double>(double, const MatrixD &, bool,
 void SetBlasThreads(int32 num_threads) {
   if (num_threads < 1) LK_ERR << "Number of threads must be >= 1, got "
                               << num_threads;
-  openblas_set_num_threads(num_threads);
+  // OpenBLAS stays single-threaded; the products are split over the team.
+  openblas_set_num_threads(1);
+  SetTeamSize(num_threads);
 }
 
-int32 GetBlasThreads() { return openblas_get_num_threads(); }
+int32 GetBlasThreads() { return TeamSize(); }
 
 std::string DescribeBlas() {
   const char *core = openblas_get_corename();

@@ -20,7 +20,8 @@ namespace lipkit {
 /// C = alpha * op(A) * op(B) + beta * C on row-major raw storage, where
 /// op(A) is M x K, op(B) is K x N and C is M x N; lda/ldb/ldc are row
 /// strides.  With beta == 0, C need not be initialised.  float -> sgemm,
-/// double -> dgemm.
+/// double -> dgemm; products of 2^20 multiply-adds or more are split into
+/// one block of C per team thread.
 template <typename Real>
 void Gemm(bool trans_a, bool trans_b, int32 m, int32 n, int32 k, Real alpha,
           const Real *a, int32 lda, const Real *b, int32 ldb, Real beta,
@@ -34,9 +35,12 @@ void AddMatMat(Real alpha, const Matrix<Real> &a, bool trans_a,
                const Matrix<Real> &b, bool trans_b, Real beta,
                Matrix<Real> *c);
 
-/// Sets the number of threads OpenBLAS uses (>= 1).
+/// Sets the number of threads the network's arithmetic uses (>= 1): OpenBLAS
+/// is made single-threaded and Gemm() and the element-wise passes are split
+/// over a team of num_threads threads (nnet-parallel.h).  Until this is
+/// called, Gemm() is one OpenBLAS call with OpenBLAS's own threading.
 void SetBlasThreads(int32 num_threads);
-/// The number of threads OpenBLAS currently uses.
+/// The number of threads set by SetBlasThreads (1 before).
 int32 GetBlasThreads();
 /// "OpenBLAS <kernel core>, <n> thread(s)", for log lines.
 std::string DescribeBlas();

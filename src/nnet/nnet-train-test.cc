@@ -70,11 +70,18 @@ std::vector<Utt> MakeData(int32 num_utts, uint32 seed) {
   return utts;
 }
 
-Nnet<float> MakeNnet(const std::vector<Utt> &data) {
+/// hidden = 0: one SELU layer of 16; otherwise two of `hidden` (big enough
+/// for the products and element-wise passes to be split over threads).
+Nnet<float> MakeNnet(const std::vector<Utt> &data, int32 hidden = 0) {
+  std::string layers = "<AffineTransform> <OutputDim> 16\n<Selu>\n";
+  if (hidden > 0) {
+    const std::string h = "<AffineTransform> <OutputDim> " +
+                          std::to_string(hidden) + "\n<Selu>\n";
+    layers = h + h;
+  }
   std::istringstream proto(
       "<GlobalNormalize> <InputDim> 6\n"
-      "<Splice> <LeftContext> 1 <RightContext> 1\n"
-      "<AffineTransform> <OutputDim> 16\n<Selu>\n"
+      "<Splice> <LeftContext> 1 <RightContext> 1\n" + layers +
       "<AffineTransform> <OutputDim> 4\n<Softmax>\n");
   Nnet<float> nnet;
   InitNnetFromProto(proto, "proto", 1, &nnet);
@@ -147,16 +154,24 @@ TEST(Train, SeparableTaskReachesHighAccuracy) {
 }
 
 TEST(Train, DeterministicForSeedAndThreads) {
-  SetBlasThreads(1);
   std::vector<Utt> train = MakeData(20, 1);
-  VectorF p[2];
-  for (int32 run = 0; run < 2; run++) {
-    Nnet<float> nnet = MakeNnet(train);
-    VectorSource src(&train);
-    RunXentEpoch(&src, true, SmallOpts(), 0.01, 42, 0, &nnet);
-    nnet.GetParams(&p[run]);
+  VectorF p[2][2];
+  for (int32 threads = 1; threads <= 2; threads++) {
+    SetBlasThreads(threads);
+    for (int32 run = 0; run < 2; run++) {
+      Nnet<float> nnet = MakeNnet(train, 1024);
+      NnetTrainOptions opts = SmallOpts();
+      opts.minibatch_size = 256;
+      VectorSource src(&train);
+      RunXentEpoch(&src, true, opts, 0.001, 42, 0, &nnet);
+      nnet.GetParams(&p[threads - 1][run]);
+    }
+    EXPECT_EQ(p[threads - 1][0], p[threads - 1][1]) << threads << " thread(s)";
   }
-  EXPECT_EQ(p[0], p[1]);
+  SetBlasThreads(1);
+  // Two threads split the products differently, not the arithmetic: the
+  // models agree closely (not bitwise; see nnet-parallel-test.cc).
+  EXPECT_LT((p[0][0] - p[1][0]).cwiseAbs().maxCoeff(), 1e-4);
 }
 
 TEST(Train, BadUtterancesAreCountedAndFailTheRun) {

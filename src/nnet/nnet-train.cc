@@ -445,6 +445,12 @@ void TrainNewbob(
     EpochResult cv;
     const double lr_used = st.learn_rate;
     if (!have_cv) {
+      // Without a held-out set nothing can reject a diverged epoch, so it
+      // stops the run before a model with NaNs is written.
+      if (!std::isfinite(tr.stats.AvgLoss()))
+        LK_ERR << "Epoch " << iter << " diverged: the training loss is "
+               << tr.stats.AvgLoss() << " at learning rate " << st.learn_rate
+               << "; nothing is written (try a lower --learn-rate)";
       *nnet = trained;
       st.iter = iter;
       st.best_model = "nnet.iter" + std::to_string(iter);
