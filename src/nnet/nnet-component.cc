@@ -221,6 +221,7 @@ void UpdatableComponent<Real>::ComputeGradient(const Mat &in,
   // The momentum history is meaningless after this; start afresh.
   weights_corr_.setZero();
   bias_corr_.setZero();
+  corr_scaled_ = false;
 }
 
 template <typename Real>
@@ -228,26 +229,34 @@ void UpdatableComponent<Real>::Update(const Mat &in, const Mat &out_diff,
                                       const SgdOptions &opts) {
   if (IsFrozen()) return;
   EnsureCorrSized();
-  // Momentum folds into the GEMM as its beta: no separate pass.
-  AccumulateGradient(in, out_diff, static_cast<Real>(opts.momentum));
+  const Real momentum = static_cast<Real>(opts.momentum);
+  // corr = momentum * corr + gradient in the GEMM: beta = 1 when the last
+  // step already scaled corr, 0 without momentum (corr is not read).
+  AccumulateGradient(in, out_diff,
+                     momentum == 0 ? Real(0) : corr_scaled_ ? Real(1) : momentum);
+  typedef Eigen::Array<Real, Eigen::Dynamic, 1> Flat;
   const Real lr = opts.learn_rate * learn_rate_coef_;
-  if (lr != 0) {
-    typedef Eigen::Array<Real, Eigen::Dynamic, 1> Flat;
-    const Real decay =
-        opts.l2_penalty != 0
-            ? static_cast<Real>(1.0 - lr * opts.l2_penalty * in.rows())
-            : Real(1);
-    Real *w = weights_.data();
-    const Real *g = weights_corr_.data();
+  const Real decay =
+      opts.l2_penalty != 0 && lr != 0
+          ? static_cast<Real>(1.0 - lr * opts.l2_penalty * in.rows())
+          : Real(1);
+  Real *w = weights_.data(), *g = weights_corr_.data();
+  if (lr != 0 || momentum != 0) {
     ParallelFor(weights_.size(), 64, 32768, [&](int64 b, int64 e) {
-      Eigen::Map<Flat> wb(w + b, e - b);
-      Eigen::Map<const Flat> gb(g + b, e - b);
-      if (decay != 1) wb *= decay;
-      wb -= lr * gb;
+      Eigen::Map<Flat> wb(w + b, e - b), gb(g + b, e - b);
+      if (lr != 0) {
+        if (decay != 1) wb *= decay;
+        wb -= lr * gb;
+      }
+      if (momentum != 0) gb *= momentum;  // for the next step
     });
   }
   const Real lr_bias = opts.learn_rate * bias_learn_rate_coef_;
-  if (has_bias_ && lr_bias != 0) bias_.noalias() -= lr_bias * bias_corr_;
+  if (has_bias_) {
+    if (lr_bias != 0) bias_.noalias() -= lr_bias * bias_corr_;
+    if (momentum != 0) bias_corr_ *= momentum;
+  }
+  corr_scaled_ = momentum != 0;
 }
 
 template <typename Real>

@@ -154,8 +154,13 @@ class UpdatableComponent : public Component<Real> {
   void ResetMomentum() {
     weights_corr_.resize(0, 0);
     bias_corr_.resize(0);
+    corr_scaled_ = false;
   }
   /// One step: corr = momentum * corr + gradient; W -= lr * coef * corr.
+  /// (The momentum factor is applied to corr at the end of each step, in
+  /// the same pass as the weight update, so the next step's GEMM adds to
+  /// corr with beta = 1 instead of making a pass of its own to scale it; a
+  /// change of momentum between steps takes effect one step later.)
   void Update(const Mat &in, const Mat &out_diff, const SgdOptions &opts);
 
   std::string Info() const override;
@@ -180,6 +185,7 @@ class UpdatableComponent : public Component<Real> {
   Real learn_rate_coef_ = 1, bias_learn_rate_coef_ = 1;
   Mat weights_corr_;
   Vec bias_corr_;
+  bool corr_scaled_ = false;  // corr already holds momentum * corr
 };
 
 /// y = x W^T + b;  W is OutputDim() x InputDim().
