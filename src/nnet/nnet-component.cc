@@ -203,8 +203,15 @@ void UpdatableComponent<Real>::SetParams(const Vec &params) {
 template <typename Real>
 void UpdatableComponent<Real>::EnsureCorrSized() {
   if (weights_corr_.rows() != weights_.rows() ||
-      weights_corr_.cols() != weights_.cols())
-    weights_corr_.setZero(weights_.rows(), weights_.cols());
+      weights_corr_.cols() != weights_.cols()) {
+    // Zeroed by the team: the first touch of fresh pages (page faults, slow
+    // under a hypervisor) is the cost here, 14M floats for the paper's AM.
+    weights_corr_.resize(weights_.rows(), weights_.cols());
+    Real *g = weights_corr_.data();
+    ParallelFor(weights_corr_.size(), 1024, 1 << 16, [&](int64 b, int64 e) {
+      std::fill(g + b, g + e, Real(0));
+    });
+  }
   if (bias_corr_.size() != bias_.size()) bias_corr_.setZero(bias_.size());
 }
 
