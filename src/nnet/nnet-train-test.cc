@@ -133,6 +133,25 @@ TEST(FrameShuffleBuffer, KeepsEveryFrameOnceWithItsTarget) {
   EXPECT_NE(*seen.begin(), -1);
 }
 
+TEST(CountScriptTargetFrames, AlignmentsAndPosteriorsOfAFeatureScript) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/count.scp") << "u1 feats.ark:10\nu3 feats.ark:99\n";
+  std::ofstream(dir + "/count_ali.txt") << "u1 0 0 1\nu2 1 1\nu3 2 2 2 2 2\n";
+  std::ofstream(dir + "/count_post.txt")
+      << "u1 [ 0 1 ] [ 1 0.5 2 0.5 ]\nu2 [ 3 1 ]\nu3 [ 1 1 ] [ 1 1 ] [ 2 1 ]\n";
+  EXPECT_EQ(CountScriptTargetFrames("scp:" + dir + "/count.scp",
+                                    "ark:" + dir + "/count_ali.txt"),
+            8);
+  EXPECT_EQ(CountScriptTargetFrames("scp:" + dir + "/count.scp",
+                                    "ark:" + dir + "/count_post.txt", true),
+            5);
+  // Unknown: features in an archive, or targets that can be read only once.
+  EXPECT_EQ(CountScriptTargetFrames("ark:" + dir + "/whatever.ark",
+                                    "ark:" + dir + "/count_ali.txt"),
+            0);
+  EXPECT_EQ(CountScriptTargetFrames("scp:" + dir + "/count.scp", "ark:-"), 0);
+}
+
 TEST(Train, SeparableTaskReachesHighAccuracy) {
   SetBlasThreads(1);
   std::vector<Utt> train = MakeData(40, 1), cv = MakeData(10, 2);

@@ -9,13 +9,16 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "base/log.h"
 #include "base/timer.h"
 #include "matrix/table-types.h"
 #include "util/file-utils.h"
 #include "util/kaldi-io.h"
+#include "util/kaldi-table.h"
 #include "util/table-types.h"
 
 namespace lipkit {
@@ -383,11 +386,40 @@ std::string CurveLine(int32 iter, double lr, const EpochResult *tr,
 
 }  // namespace
 
+int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
+                              const std::string &targets_rspecifier,
+                              bool posterior_targets) {
+  std::string scp, targets_name;
+  RspecifierOptions ropts;
+  if (ClassifyRspecifier(feats_rspecifier, &scp, &ropts) !=
+      RspecifierType::kScript)
+    return 0;
+  if (ClassifyRspecifier(targets_rspecifier, &targets_name, &ropts) ==
+          RspecifierType::kNone ||
+      targets_name == "-" || targets_name.empty())
+    return 0;
+  std::vector<ScriptEntry> entries;
+  ReadScriptFile(scp, &entries);
+  std::set<std::string> keys;
+  for (const ScriptEntry &e : entries) keys.insert(e.key);
+  int64 frames = 0;
+  if (posterior_targets) {
+    for (SequentialTableReader<PosteriorHolder> reader(targets_rspecifier);
+         !reader.Done(); reader.Next())
+      if (keys.count(reader.Key())) frames += reader.Value().size();
+  } else {
+    for (SequentialInt32VectorReader reader(targets_rspecifier);
+         !reader.Done(); reader.Next())
+      if (keys.count(reader.Key())) frames += reader.Value().size();
+  }
+  return frames;
+}
+
 void TrainNewbob(
     const std::function<std::unique_ptr<FrameSource>()> &make_train,
     const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
     const NnetTrainOptions &opts, const NewbobOptions &newbob,
-    const std::string &dir, Nnet<BaseFloat> *nnet) {
+    const std::string &dir, Nnet<BaseFloat> *nnet, int64 train_frames) {
   opts.Validate();
   newbob.Validate();
   const bool have_cv = static_cast<bool>(make_heldout);
@@ -406,6 +438,7 @@ void TrainNewbob(
   }
   if (!resumed) {
     st.learn_rate = opts.learn_rate;
+    st.train_frames = train_frames;
     EpochResult cv0;
     if (have_cv) {
       std::unique_ptr<FrameSource> cv = make_heldout();

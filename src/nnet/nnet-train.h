@@ -152,10 +152,22 @@ void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,
 /// constant rate.  With a non-empty `dir`, models and state go there
 /// (nnet.iter<N>, state, curve.tsv: one line per epoch) and a run finds and
 /// resumes them.  *nnet holds the initial model and receives the best one.
+/// `train_frames` (0: unknown) is the size of an epoch, for the total and
+/// the time left in the first epoch's progress lines (later epochs know it).
 void TrainNewbob(const std::function<std::unique_ptr<FrameSource>()> &make_train,
                  const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
                  const NnetTrainOptions &opts, const NewbobOptions &newbob,
-                 const std::string &dir, Nnet<BaseFloat> *nnet);
+                 const std::string &dir, Nnet<BaseFloat> *nnet,
+                 int64 train_frames = 0);
+
+/// Frames of the targets of the utterances of a feature script
+/// (`feats_rspecifier` "scp:..."), read from the targets table (int32
+/// vectors, or posteriors if `posterior_targets`) without touching the
+/// features; 0 for an archive (unknown without reading it) or a targets
+/// table on the standard input (it can be read only once).
+int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
+                              const std::string &targets_rspecifier,
+                              bool posterior_targets = false);
 
 }  // namespace lipkit
 

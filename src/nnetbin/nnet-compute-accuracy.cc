@@ -32,7 +32,8 @@ int main(int argc, char *argv[]) {
                 "Allowed difference in frames between features and targets");
     po.Register("max-fail-frac", &opts.max_fail_frac,
                 "Fraction of utterances allowed to fail");
-    po.Register("num-threads", &num_threads, "OpenBLAS threads");
+    po.Register("num-threads", &num_threads,
+                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != 3) {
       po.PrintUsage();

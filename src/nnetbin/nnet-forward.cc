@@ -43,7 +43,8 @@ int main(int argc, char *argv[]) {
                 "Priors below this give a log-likelihood of -1e10");
     po.Register("num-components", &num_components,
                 "Use only the first N components (-1: all)");
-    po.Register("num-threads", &num_threads, "OpenBLAS threads");
+    po.Register("num-threads", &num_threads,
+                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != 3) {
       po.PrintUsage();

@@ -56,7 +56,8 @@ int main(int argc, char *argv[]) {
                 "Directory for per-epoch models, state and curve.tsv; an "
                 "existing state there is resumed");
     po.Register("binary", &binary, "Write the model in binary");
-    po.Register("num-threads", &num_threads, "OpenBLAS threads");
+    po.Register("num-threads", &num_threads,
+                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != 4) {
       po.PrintUsage();

@@ -41,7 +41,8 @@ int main(int argc, char *argv[]) {
                 "Directory for per-epoch models, state and curve.tsv; an "
                 "existing state there is resumed");
     po.Register("binary", &binary, "Write the model in binary");
-    po.Register("num-threads", &num_threads, "OpenBLAS threads");
+    po.Register("num-threads", &num_threads,
+                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != 4) {
       po.PrintUsage();
@@ -64,7 +65,11 @@ int main(int argc, char *argv[]) {
     std::function<std::unique_ptr<FrameSource>()> make_cv;
     if (!cv_feats.empty())
       make_cv = [&]() { return NewTableFrameSource(cv_feats, cv_targets, post); };
-    TrainNewbob(make_train, make_cv, opts, newbob, checkpoint_dir, &nnet);
+    // The first epoch's progress lines know the total when the features
+    // are a script and the targets can be read twice.
+    const int64 train_frames = CountScriptTargetFrames(feats, targets, post);
+    TrainNewbob(make_train, make_cv, opts, newbob, checkpoint_dir, &nnet,
+                train_frames);
     nnet.Write(po.GetArg(4), binary);
     LK_LOG << "Wrote the trained model to " << po.GetArg(4);
     return 0;

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <random>
 
 #include "hmm/hmm-topology.h"
@@ -88,24 +87,6 @@ TEST(SmbrTrain, LogitDerivativeEqualsFiniteDifferences) {
   EXPECT_GT(max_d, 1e-3);
   // Float softmax outputs carry ~1e-7 relative error, divided by 2 eps.
   EXPECT_LT(max_err, 2e-4 + 1e-3 * max_d);
-}
-
-}  // namespace
-}  // namespace lipkit
-
-namespace lipkit {
-namespace {
-
-TEST(SmbrTrain, CountsTheTargetFramesOfAFeatureScript) {
-  const std::string dir = ::testing::TempDir();
-  std::ofstream(dir + "/smbr_count.scp") << "u1 feats.ark:10\nu3 feats.ark:99\n";
-  std::ofstream(dir + "/smbr_count_ali.txt") << "u1 0 0 1\nu2 1 1\nu3 2 2 2 2 2\n";
-  EXPECT_EQ(CountScriptTargetFrames("scp:" + dir + "/smbr_count.scp",
-                                    "ark:" + dir + "/smbr_count_ali.txt"),
-            8);
-  EXPECT_EQ(CountScriptTargetFrames("ark:" + dir + "/whatever.ark",
-                                    "ark:" + dir + "/smbr_count_ali.txt"),
-            0);
 }
 
 }  // namespace

@@ -113,24 +113,6 @@ void CountPdfs(const std::string &ali_rspecifier, int32 num_pdfs,
     }
 }
 
-int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
-                              const std::string &ali_rspecifier) {
-  std::string scp;
-  RspecifierOptions ropts;
-  if (ClassifyRspecifier(feats_rspecifier, &scp, &ropts) !=
-      RspecifierType::kScript)
-    return 0;
-  std::vector<ScriptEntry> entries;
-  ReadScriptFile(scp, &entries);
-  std::set<std::string> keys;
-  for (const ScriptEntry &e : entries) keys.insert(e.key);
-  int64 frames = 0;
-  for (SequentialInt32VectorReader reader(ali_rspecifier); !reader.Done();
-       reader.Next())
-    if (keys.count(reader.Key())) frames += reader.Value().size();
-  return frames;
-}
-
 void InitSmbrSetup(const TransitionModel &trans_model, const PhoneLm &lm,
                    const DenGraphOptions &graph_opts, const VectorD &counts,
                    const SmbrTrainOptions &opts, SmbrSetup *setup) {

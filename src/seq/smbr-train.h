@@ -60,12 +60,6 @@ struct SmbrSetup {
   int64 train_frames = 0;
 };
 
-/// Frames of the targets of the utterances of a feature script
-/// (`feats_rspecifier` "scp:..."), read from the targets table without
-/// touching the features; 0 for an archive (unknown without reading it).
-int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
-                              const std::string &ali_rspecifier);
-
 /// Reads phone sequences (int32 vectors, e.g. ali-to-phones output),
 /// replaces each phone p by phone_map[p] if `phone_map` is non-empty
 /// (PdfEquivalentPhoneMap), and estimates the n-gram; logs its size and
