@@ -59,7 +59,11 @@ class Team {
     error_ = nullptr;
     Publish();
     RunPart(0);
-    while (pending_.load(std::memory_order_acquire) != 0) LK_CPU_RELAX();
+    // Spin while the others finish (their parts take as long as ours);
+    // after ~100 us give the core away, in case a member was preempted
+    // (more threads than cores, e.g. parallel jobs).
+    for (uint32 spins = 0; pending_.load(std::memory_order_acquire) != 0;)
+      if (++spins < 4096) LK_CPU_RELAX(); else std::this_thread::yield();
     job_ = nullptr;
     if (error_) std::rethrow_exception(error_);
   }
