@@ -489,49 +489,6 @@ void RegressCache::ForEach(
            << " of " << num_spilled_ << " utterances";
 }
 
-// --------------------------------------------------------- MaeTrainOptions
-
-void MaeTrainOptions::Register(OptionsItf *opts) {
-  opts->Register("minibatch-size", &minibatch_size,
-                 "Frames per minibatch (one SGD step)");
-  opts->Register("randomizer-size", &randomizer_size,
-                 "Frames held in the shuffle buffer");
-  opts->Register("randomizer-seed", &randomizer_seed,
-                 "Seed of the shuffle (epoch N uses seed + N)");
-  opts->Register("learn-rate", &learn_rate,
-                 "Learning rate (of the minibatch's mean MAE gradient)");
-  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
-  opts->Register("length-tolerance", &length_tolerance,
-                 "Allowed difference in frames between features and targets "
-                 "(the longer is trimmed)");
-  opts->Register("max-fail-frac", &max_fail_frac,
-                 "Fraction of utterances allowed to fail");
-}
-
-void MaeTrainOptions::Validate() const {
-  if (minibatch_size <= 0)
-    LK_ERR << "--minibatch-size must be > 0, got " << minibatch_size;
-  if (randomizer_size < minibatch_size)
-    LK_ERR << "--randomizer-size (" << randomizer_size
-           << ") must be >= --minibatch-size (" << minibatch_size << ")";
-  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
-  if (!(momentum >= 0 && momentum < 1))
-    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
-  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
-  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
-    LK_ERR << "--max-fail-frac must be in [0, 1]";
-}
-
-std::string MaeTrainOptions::ToString() const {
-  std::ostringstream os;
-  os << "--minibatch-size=" << minibatch_size << " --randomizer-size="
-     << randomizer_size << " --randomizer-seed=" << randomizer_seed
-     << " --learn-rate=" << learn_rate << " --momentum=" << momentum
-     << " --length-tolerance=" << length_tolerance
-     << " --max-fail-frac=" << max_fail_frac;
-  return os.str();
-}
-
 // --------------------------------------------------------- RegressDataSets
 
 void RegressDataOptions::Register(OptionsItf *opts) {

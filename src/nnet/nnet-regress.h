@@ -185,22 +185,14 @@ class RegressCache {
   int64 num_frames_ = 0;
 };
 
-struct MaeTrainOptions {
-  int32 minibatch_size = 256;
-  /// Frames held in the shuffle buffer.
-  int32 randomizer_size = 32768;
-  int32 randomizer_seed = 777;
-  /// Learning rate of the mean gradient over a minibatch (see ComputeMae()).
-  double learn_rate = 0.02;
-  double momentum = 0.9;
-  /// Largest difference in frames between features and targets; the
-  /// longer one is trimmed.
-  int32 length_tolerance = 2;
-  /// Fraction of utterances allowed to fail before the run is an error.
-  double max_fail_frac = 0.0;
-  void Register(OptionsItf *opts);
-  void Validate() const;
-  std::string ToString() const;
+/// MAE training of the regressor; the learning rate multiplies the
+/// minibatch's mean gradient (see ComputeMae()).
+struct MaeTrainOptions : FrameSgdOptions {
+  MaeTrainOptions() : FrameSgdOptions(0.02, 0.9, 2) {}
+  void Register(OptionsItf *opts) {
+    FrameSgdOptions::Register(
+        opts, "Learning rate (of the minibatch's mean MAE gradient)");
+  }
 };
 
 // ---------------------------------------------------------------- data sets

@@ -17,21 +17,37 @@
 
 namespace lipkit {
 
-struct NnetTrainOptions {
+/// What the minibatch trainers over shuffled frames share (cross-entropy
+/// in nnet-train-frame, MAE in nnet-regress): minibatch, shuffle buffer,
+/// step and the tolerance for bad data.  The defaults that differ between
+/// the trainers are the constructor's arguments.
+struct FrameSgdOptions {
+  FrameSgdOptions(double learn_rate, double momentum, int32 length_tolerance)
+      : learn_rate(learn_rate), momentum(momentum),
+        length_tolerance(length_tolerance) {}
   int32 minibatch_size = 256;
   /// Frames held in the shuffle buffer (memory: this x the spliced dim x 4
   /// bytes, 110 MB for 32768 x 840).
   int32 randomizer_size = 32768;
   int32 randomizer_seed = 777;
-  double learn_rate = 0.008;
-  double momentum = 0.0;
-  double l2_penalty = 0.0;
+  double learn_rate;
+  double momentum;
   /// Largest difference in frames between features and targets; the
   /// longer one is cut.
-  int32 length_tolerance = 5;
+  int32 length_tolerance;
   /// Fraction of utterances allowed to fail (bad dims, NaN, no targets)
   /// before the run is an error.
   double max_fail_frac = 0.0;
+  /// `learn_rate_help` says what the learning rate multiplies.
+  void Register(OptionsItf *opts, const char *learn_rate_help);
+  void Validate() const;
+  std::string ToString() const;
+};
+
+/// Cross-entropy training (RunXentEpoch, TrainNewbob).
+struct NnetTrainOptions : FrameSgdOptions {
+  NnetTrainOptions() : FrameSgdOptions(0.008, 0.0, 5) {}
+  double l2_penalty = 0.0;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
