@@ -849,6 +849,7 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
     MaeEpochResult cv;
     const double lr_used = st.learn_rate;
     if (!have_cv) {
+      CheckNoHeldoutEpoch(iter, "MAE", tr.stats.Mae(), st.learn_rate);
       *nnet = trained;
       st.iter = iter;
       st.best_model = "nnet.iter" + std::to_string(iter);

@@ -453,7 +453,6 @@ void TrainNewbob(
   }
   if (!resumed) {
     st.learn_rate = opts.learn_rate;
-    st.train_frames = train_frames;
     EpochResult cv0;
     if (have_cv) {
       std::unique_ptr<FrameSource> cv = make_heldout();
@@ -473,6 +472,7 @@ void TrainNewbob(
       st.Write(state_file);
     }
   }
+  if (st.train_frames == 0) st.train_frames = train_frames;
   if (!have_cv && !st.done)
     LK_LOG << "No held-out set: training " << newbob.max_iters
            << " epochs at a constant learning rate";
@@ -493,12 +493,7 @@ void TrainNewbob(
     EpochResult cv;
     const double lr_used = st.learn_rate;
     if (!have_cv) {
-      // Without a held-out set nothing can reject a diverged epoch, so it
-      // stops the run before a model with NaNs is written.
-      if (!std::isfinite(tr.stats.AvgLoss()))
-        LK_ERR << "Epoch " << iter << " diverged: the training loss is "
-               << tr.stats.AvgLoss() << " at learning rate " << st.learn_rate
-               << "; nothing is written (try a lower --learn-rate)";
+      CheckNoHeldoutEpoch(iter, "loss", tr.stats.AvgLoss(), st.learn_rate);
       *nnet = trained;
       st.iter = iter;
       st.best_model = "nnet.iter" + std::to_string(iter);
@@ -539,6 +534,16 @@ void TrainNewbob(
     LK_LOG << "Training finished after " << st.iter
            << " epochs; best held-out loss " << st.loss << " ("
            << st.best_model << ")";
+}
+
+void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,
+                         double learn_rate) {
+  // Without a held-out set nothing can reject a diverged epoch, so it stops
+  // the run before a model with NaNs is written.
+  if (!std::isfinite(training_loss))
+    LK_ERR << "Epoch " << iter << " diverged: the training " << what
+           << " is " << training_loss << " at learning rate " << learn_rate
+           << "; nothing is written (try a lower --learn-rate)";
 }
 
 void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,

@@ -176,6 +176,12 @@ void TrainNewbob(const std::function<std::unique_ptr<FrameSource>()> &make_train
                  const std::string &dir, Nnet<BaseFloat> *nnet,
                  int64 train_frames = 0);
 
+/// For a run without a held-out set: throws if an epoch's training loss
+/// (`what`: "loss", "MAE") is not finite, as nothing else would stop the
+/// diverged model from being kept and written.
+void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,
+                         double learn_rate);
+
 /// Frames of the targets of the utterances of a feature script
 /// (`feats_rspecifier` "scp:..."), read from the targets table (int32
 /// vectors, or posteriors if `posterior_targets`) without touching the
