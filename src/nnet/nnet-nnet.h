@@ -32,6 +32,8 @@ class Nnet {
   Nnet() = default;
   Nnet(const Nnet &other);
   Nnet &operator=(const Nnet &other);
+  Nnet(Nnet &&) = default;
+  Nnet &operator=(Nnet &&) = default;
 
   int32 NumComponents() const { return components_.size(); }
   const Component<Real> &GetComponent(int32 c) const;

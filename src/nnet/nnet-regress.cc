@@ -850,31 +850,15 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
     const double lr_used = st.learn_rate;
     if (!have_cv) {
       CheckNoHeldoutEpoch(iter, "MAE", tr.stats.Mae(), st.learn_rate);
-      *nnet = trained;
+      *nnet = std::move(trained);
       st.iter = iter;
       st.best_model = "nnet.iter" + std::to_string(iter);
     } else {
       cv = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, &trained);
-      const double loss_new = cv.stats.Mae(), loss_prev = st.loss;
-      // A diverged epoch (NaN or infinite held-out MAE) is never accepted,
-      // whatever --min-iters or --keep-lr-iters say.
-      const bool finite = std::isfinite(loss_new);
-      if (!finite)
-        LK_WARN << "Epoch " << iter << " diverged: the held-out MAE is " << loss_new
-                << "; the epoch is rejected (try a lower --learn-rate)";
-      const bool accept = finite && (loss_new < st.loss || iter <= newbob.keep_lr_iters ||
-                                     iter <= newbob.min_iters);
-      LK_LOG << "Epoch " << iter << ": held-out MAE " << loss_new << ", "
-             << (accept ? "accepted" : "rejected") << " (previous "
-             << loss_prev << ")";
+      const bool accept =
+          NewbobJudgeEpoch(newbob, iter, "MAE", cv.stats.Mae(), "", &st);
       status = accept ? "accepted" : "rejected";
-      if (accept) {
-        *nnet = trained;
-        st.loss = loss_new;
-        st.best_model = "nnet.iter" + std::to_string(iter);
-      }
-      st.iter = iter;
-      NewbobUpdate(newbob, iter, loss_prev, &st);
+      if (accept) *nnet = std::move(trained);
     }
     if (!dir.empty()) {
       if (std::string(status) != "rejected")

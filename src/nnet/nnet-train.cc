@@ -11,6 +11,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "base/log.h"
@@ -494,33 +495,18 @@ void TrainNewbob(
     const double lr_used = st.learn_rate;
     if (!have_cv) {
       CheckNoHeldoutEpoch(iter, "loss", tr.stats.AvgLoss(), st.learn_rate);
-      *nnet = trained;
+      *nnet = std::move(trained);
       st.iter = iter;
       st.best_model = "nnet.iter" + std::to_string(iter);
     } else {
       std::unique_ptr<FrameSource> cv_src = make_heldout();
       cv = RunXentEpoch(cv_src.get(), false, opts, 0.0, 0, 0, &trained);
-      const double loss_new = cv.stats.AvgLoss(), loss_prev = st.loss;
-      // A diverged epoch (NaN or infinite held-out loss) is never accepted,
-      // whatever --min-iters or --keep-lr-iters say.
-      const bool finite = std::isfinite(loss_new);
-      if (!finite)
-        LK_WARN << "Epoch " << iter << " diverged: the held-out loss is " << loss_new
-                << "; the epoch is rejected (try a lower --learn-rate)";
-      const bool accept = finite && (loss_new < st.loss || iter <= newbob.keep_lr_iters ||
-                                     iter <= newbob.min_iters);
-      LK_LOG << "Epoch " << iter << ": held-out loss " << loss_new
-             << ", frame accuracy " << 100 * cv.stats.Accuracy() << "%, "
-             << (accept ? "accepted" : "rejected") << " (previous loss "
-             << loss_prev << ")";
+      std::ostringstream details;
+      details << ", frame accuracy " << 100 * cv.stats.Accuracy() << "%";
+      const bool accept = NewbobJudgeEpoch(newbob, iter, "loss",
+                                           cv.stats.AvgLoss(), details.str(), &st);
       status = accept ? "accepted" : "rejected";
-      if (accept) {
-        *nnet = trained;
-        st.loss = loss_new;
-        st.best_model = "nnet.iter" + std::to_string(iter);
-      }
-      st.iter = iter;
-      NewbobUpdate(newbob, iter, loss_prev, &st);
+      if (accept) *nnet = std::move(trained);
     }
     if (!dir.empty()) {
       if (std::string(status) != "rejected")
@@ -534,6 +520,31 @@ void TrainNewbob(
     LK_LOG << "Training finished after " << st.iter
            << " epochs; best held-out loss " << st.loss << " ("
            << st.best_model << ")";
+}
+
+bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
+                      double loss_new, const std::string &details,
+                      NewbobState *st) {
+  const double loss_prev = st->loss;
+  // A diverged epoch (NaN or infinite held-out loss) is never accepted,
+  // whatever --min-iters or --keep-lr-iters say.
+  const bool finite = std::isfinite(loss_new);
+  if (!finite)
+    LK_WARN << "Epoch " << iter << " diverged: the held-out " << what << " is "
+            << loss_new << "; the epoch is rejected (try a lower --learn-rate)";
+  const bool accept = finite && (loss_new < loss_prev ||
+                                 iter <= newbob.keep_lr_iters ||
+                                 iter <= newbob.min_iters);
+  LK_LOG << "Epoch " << iter << ": held-out " << what << " " << loss_new
+         << details << ", " << (accept ? "accepted" : "rejected")
+         << " (previous " << what << " " << loss_prev << ")";
+  if (accept) {
+    st->loss = loss_new;
+    st->best_model = "nnet.iter" + std::to_string(iter);
+  }
+  st->iter = iter;
+  NewbobUpdate(newbob, iter, loss_prev, st);
+  return accept;
 }
 
 void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,

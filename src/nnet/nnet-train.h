@@ -176,6 +176,15 @@ void TrainNewbob(const std::function<std::unique_ptr<FrameSource>()> &make_train
                  const std::string &dir, Nnet<BaseFloat> *nnet,
                  int64 train_frames = 0);
 
+/// Newbob's verdict on epoch `iter` from its held-out `what` ("loss",
+/// "MAE"): accepted if finite and below the best so far (or within
+/// --keep-lr-iters / --min-iters); logs it (`details` follows the loss),
+/// records it in *st (best loss and model name, iteration) and applies the
+/// learning-rate schedule.  The caller keeps the trained model if accepted.
+bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
+                      double loss_new, const std::string &details,
+                      NewbobState *st);
+
 /// For a run without a held-out set: throws if an epoch's training loss
 /// (`what`: "loss", "MAE") is not finite, as nothing else would stop the
 /// diverged model from being kept and written.
