@@ -607,14 +607,8 @@ RegressPassCounts RegressDataSets::Read(
 }
 
 void RegressDataSets::Check(const RegressPassCounts &c, bool train) const {
-  const char *what = train ? "training" : "held-out";
-  const int32 total = c.num_done + c.num_failed;
-  if (c.num_done == 0)
-    LK_ERR << "No usable " << what << " utterances (" << c.num_failed
-           << " failed)";
-  if (c.num_failed > max_fail_frac_ * total)
-    LK_ERR << c.num_failed << " of " << total << " " << what
-           << " utterances failed (--max-fail-frac=" << max_fail_frac_ << ")";
+  CheckPassFailures(c.num_done, c.num_failed, max_fail_frac_,
+                    train ? "training" : "held-out");
 }
 
 RegressPass RegressDataSets::Train() const {
@@ -752,12 +746,6 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
 }
 
 namespace {
-
-void AppendLine(const std::string &path, const std::string &line) {
-  std::ofstream os(path, std::ios::app);
-  os << line << '\n';
-  if (!os) LK_ERR << "Cannot append to " << path;
-}
 
 std::string MaeCurveLine(int32 iter, double lr, const MaeEpochResult *tr,
                          const MaeEpochResult *cv, const char *status) {

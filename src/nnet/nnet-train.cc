@@ -335,13 +335,7 @@ EpochResult RunXentEpoch(FrameSource *source, bool train,
   while (buffer.NumFrames() > 0) run_batch(mb);
   res.seconds = timer.Elapsed();
 
-  const int32 total = res.num_done + res.num_failed;
-  if (res.num_done == 0)
-    LK_ERR << "No usable utterances (" << res.num_failed << " failed)";
-  if (res.num_failed > opts.max_fail_frac * total)
-    LK_ERR << res.num_failed << " of " << total
-           << " utterances failed (--max-fail-frac=" << opts.max_fail_frac
-           << ")";
+  CheckPassFailures(res.num_done, res.num_failed, opts.max_fail_frac);
   return res;
 }
 
@@ -378,12 +372,6 @@ void NewbobState::Read(const std::string &filename) {
 }
 
 namespace {
-
-void AppendLine(const std::string &path, const std::string &line) {
-  std::ofstream os(path, std::ios::app);
-  os << line << '\n';
-  if (!os) LK_ERR << "Cannot append to " << path;
-}
 
 std::string CurveLine(int32 iter, double lr, const EpochResult *tr,
                       const EpochResult *cv, const char *status) {
@@ -545,6 +533,17 @@ bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
   st->iter = iter;
   NewbobUpdate(newbob, iter, loss_prev, st);
   return accept;
+}
+
+void CheckPassFailures(int32 num_done, int32 num_failed, double max_fail_frac,
+                       const std::string &what) {
+  const std::string pass = what.empty() ? "" : what + " ";
+  if (num_done == 0)
+    LK_ERR << "No usable " << pass << "utterances (" << num_failed
+           << " failed)";
+  if (num_failed > max_fail_frac * (num_done + num_failed))
+    LK_ERR << num_failed << " of " << num_done + num_failed << " " << pass
+           << "utterances failed (--max-fail-frac=" << max_fail_frac << ")";
 }
 
 void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,

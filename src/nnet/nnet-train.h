@@ -185,6 +185,12 @@ bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
                       double loss_new, const std::string &details,
                       NewbobState *st);
 
+/// Throws if a pass used no utterance, or if more than max_fail_frac of
+/// its utterances failed; `what` ("training", "held-out" or "") names the
+/// pass in the message.
+void CheckPassFailures(int32 num_done, int32 num_failed, double max_fail_frac,
+                       const std::string &what = "");
+
 /// For a run without a held-out set: throws if an epoch's training loss
 /// (`what`: "loss", "MAE") is not finite, as nothing else would stop the
 /// diverged model from being kept and written.

@@ -266,23 +266,11 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
     progress.Update(res.xent.num_frames);
   }
   res.seconds = timer.Elapsed();
-  const int32 total = res.num_done + res.num_failed;
-  if (res.num_done == 0)
-    LK_ERR << "No usable utterances (" << res.num_failed << " failed)";
-  if (res.num_failed > opts.max_fail_frac * total)
-    LK_ERR << res.num_failed << " of " << total
-           << " utterances failed (--max-fail-frac=" << opts.max_fail_frac
-           << ")";
+  CheckPassFailures(res.num_done, res.num_failed, opts.max_fail_frac);
   return res;
 }
 
 namespace {
-
-void AppendLine(const std::string &path, const std::string &line) {
-  std::ofstream os(path, std::ios::app);
-  os << line << '\n';
-  if (!os) LK_ERR << "Cannot append to " << path;
-}
 
 std::string CurveLine(int32 iter, double lr, const SmbrEpochResult *tr,
                       const SmbrEpochResult *cv) {

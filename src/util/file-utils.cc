@@ -3,6 +3,8 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "util/file-utils.h"
 
+#include <fstream>
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -31,6 +33,13 @@ void MakeDirectories(const std::string &dir) {
   }
   if (!dir.empty() && !IsDirectory(dir))
     LK_ERR << "could not create directory " << dir << ": a file of that name exists";
+}
+
+void AppendLine(const std::string &path, const std::string &line) {
+  std::ofstream os(path, std::ios::app);
+  os << line << '\n';
+  os.close();
+  if (!os) LK_ERR << "Cannot append to " << path;
 }
 
 }  // namespace lipkit

@@ -15,6 +15,10 @@ bool FileExists(const std::string &path);
 /// True if `path` is a directory (following symbolic links).
 bool IsDirectory(const std::string &path);
 
+/// Appends `line` and a newline to the file at `path` (created if absent),
+/// e.g. one epoch's row of a training curve.  Throws if it cannot.
+void AppendLine(const std::string &path, const std::string &line);
+
 /// Creates `dir` and any missing parents (as mkdir -p); an existing
 /// directory is fine.  Throws naming the first component it could not make.
 void MakeDirectories(const std::string &dir);
