@@ -351,6 +351,26 @@ void UpdatableComponent<Real>::WriteData(std::ostream &os, bool binary) const {
 // --------------------------------------------------------- AffineComponent
 
 namespace {
+/// (*sums)(c) = beta * (*sums)(c) + sum over r of m[r * cols + c], the
+/// bias gradient; columns split over the team, rows summed in order.
+template <typename Real>
+void AddColumnSums(const Real *m, int64 rows, int64 cols, Real beta,
+                   Vector<Real> *sums) {
+  LK_ASSERT(sums->size() == cols);
+  Real *out = sums->data();
+  const int64 min_cols =
+      std::max<int64>(16, rows > 0 ? 32768 / rows : cols);
+  ParallelFor(cols, 16, min_cols, [&](int64 c0, int64 c1) {
+    typedef Eigen::Array<Real, Eigen::Dynamic, 1> Flat;
+    Eigen::Map<Flat> acc(out + c0, c1 - c0);
+    if (beta == 0) acc.setZero(); else acc *= beta;
+    Flat part = Flat::Zero(c1 - c0);
+    for (int64 r = 0; r < rows; r++)
+      part += Eigen::Map<const Flat>(m + r * cols + c0, c1 - c0);
+    acc += part;
+  });
+}
+
 /// Sets each of the `rows` rows of the dense matrix at `out` (row length
 /// v.size()) to v: the bias, as the C of the GEMM that follows.
 template <typename Real>
@@ -388,13 +408,9 @@ void AffineComponent<Real>::AccumulateGradient(const Mat &in,
                                                const Mat &out_diff,
                                                Real beta) {
   AddMatMat<Real>(1, out_diff, true, in, false, beta, &this->weights_corr_);
-  if (this->has_bias_) {
-    if (beta == 0)
-      this->bias_corr_ = out_diff.colwise().sum().transpose();
-    else
-      this->bias_corr_ =
-          beta * this->bias_corr_ + out_diff.colwise().sum().transpose();
-  }
+  if (this->has_bias_)
+    AddColumnSums(out_diff.data(), out_diff.rows(), out_diff.cols(), beta,
+                  &this->bias_corr_);
 }
 
 template <typename Real>
@@ -504,11 +520,7 @@ void TimeFreqConvolution<Real>::AccumulateGradient(const Mat &in,
                this->weights_corr_.data(), k);
   else
     this->weights_corr_ *= beta;
-  Eigen::Map<const Mat> od(out_diff.data(), rows, num_filters_);
-  if (beta == 0)
-    this->bias_corr_ = od.colwise().sum().transpose();
-  else
-    this->bias_corr_ = beta * this->bias_corr_ + od.colwise().sum().transpose();
+  AddColumnSums(out_diff.data(), rows, num_filters_, beta, &this->bias_corr_);
 }
 
 template <typename Real>
@@ -579,13 +591,16 @@ void SpliceComponent<Real>::Propagate(const Mat &in, Mat *out) const {
   LK_ASSERT(in.cols() == this->input_dim_);
   const int32 t_max = in.rows(), d = this->input_dim_;
   out->resize(t_max, this->output_dim_);
-  for (int32 t = 0; t < t_max; t++)
-    for (size_t j = 0; j < offsets_.size(); j++) {
-      int32 s = std::min(std::max(t + offsets_[j], 0), t_max - 1);
-      std::memcpy(out->data() + static_cast<size_t>(t) * this->output_dim_ +
-                      j * d,
-                  in.data() + static_cast<size_t>(s) * d, sizeof(Real) * d);
-    }
+  ParallelRows(t_max, this->output_dim_, [&](int64 t0, int64 t1) {
+    for (int64 t = t0; t < t1; t++)
+      for (size_t j = 0; j < offsets_.size(); j++) {
+        int64 s = std::min<int64>(std::max<int64>(t + offsets_[j], 0),
+                                  t_max - 1);
+        std::memcpy(out->data() + static_cast<size_t>(t) * this->output_dim_ +
+                        j * d,
+                    in.data() + static_cast<size_t>(s) * d, sizeof(Real) * d);
+      }
+  });
 }
 
 template <typename Real>
