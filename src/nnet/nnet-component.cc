@@ -208,7 +208,7 @@ void UpdatableComponent<Real>::EnsureCorrSized() {
     // under a hypervisor) is the cost here, 14M floats for the paper's AM.
     weights_corr_.resize(weights_.rows(), weights_.cols());
     Real *g = weights_corr_.data();
-    ParallelFor(weights_corr_.size(), 1024, 1 << 16, [&](int64 b, int64 e) {
+    ParallelElements(weights_corr_.size(), [&](int64 b, int64 e) {
       std::fill(g + b, g + e, Real(0));
     });
   }
@@ -249,7 +249,7 @@ void UpdatableComponent<Real>::Update(const Mat &in, const Mat &out_diff,
           : Real(1);
   Real *w = weights_.data(), *g = weights_corr_.data();
   if (lr != 0 || momentum != 0) {
-    ParallelFor(weights_.size(), 64, 32768, [&](int64 b, int64 e) {
+    ParallelElements(weights_.size(), [&](int64 b, int64 e) {
       Eigen::Map<Flat> wb(w + b, e - b), gb(g + b, e - b);
       if (lr != 0) {
         if (decay != 1) wb *= decay;
@@ -359,7 +359,7 @@ void AddColumnSums(const Real *m, int64 rows, int64 cols, Real beta,
   LK_ASSERT(sums->size() == cols);
   Real *out = sums->data();
   const int64 min_cols =
-      std::max<int64>(16, rows > 0 ? 32768 / rows : cols);
+      std::max<int64>(16, rows > 0 ? kTeamMinElements / rows : cols);
   ParallelFor(cols, 16, min_cols, [&](int64 c0, int64 c1) {
     typedef Eigen::Array<Real, Eigen::Dynamic, 1> Flat;
     Eigen::Map<Flat> acc(out + c0, c1 - c0);
@@ -794,7 +794,7 @@ void SeluComponent<Real>::Backprop(const Mat &, const Mat &out,
   in_diff->resize(out.rows(), out.cols());
   const Real *y = out.data(), *dy = out_diff.data();
   Real *dx = in_diff->data();
-  ParallelFor(out.size(), 64, 32768, [&](int64 b, int64 e) {
+  ParallelElements(out.size(), [&](int64 b, int64 e) {
     SeluDerivKernel(y + b, dy + b, dx + b, e - b);
   });
 }

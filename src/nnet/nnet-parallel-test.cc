@@ -25,7 +25,9 @@ TEST(TeamChunk, CoversTheRangeOnceInAlignedChunks) {
         TeamChunk(n, 64, p, parts, &b, &e);
         EXPECT_EQ(b, next) << n << " " << parts << " " << p;
         EXPECT_LE(b, e);
-        if (e < n) EXPECT_EQ(e % 64, 0) << n << " " << parts << " " << p;
+        if (e < n) {
+          EXPECT_EQ(e % 64, 0) << n << " " << parts << " " << p;
+        }
         next = e;
       }
       EXPECT_EQ(next, n);

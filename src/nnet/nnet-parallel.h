@@ -39,12 +39,23 @@ int32 TeamSize();
 void ParallelFor(int64 n, int64 align, int64 min_chunk,
                  const std::function<void(int64, int64)> &fn);
 
+/// The smallest element-wise chunk worth handing to another thread.
+constexpr int64 kTeamMinElements = 32768;
+
 /// ParallelFor over the rows of a dense rows x cols matrix, in chunks of at
-/// least 32768 elements (smaller passes are not worth a hand-off).
+/// least kTeamMinElements elements.
 inline void ParallelRows(int64 rows, int64 cols,
                          const std::function<void(int64, int64)> &fn) {
-  const int64 min_rows = cols > 0 ? (32767 + cols) / cols : rows;
+  const int64 min_rows =
+      cols > 0 ? (kTeamMinElements - 1 + cols) / cols : rows;
   ParallelFor(rows, 1, min_rows, fn);
+}
+
+/// ParallelFor over the n elements of a flat array, in chunks of at least
+/// kTeamMinElements that start on 64-element (cache-line) boundaries.
+inline void ParallelElements(int64 n,
+                             const std::function<void(int64, int64)> &fn) {
+  ParallelFor(n, 64, kTeamMinElements, fn);
 }
 
 /// The chunk [*begin, *end) of [0, n) that ParallelFor gives member `part`
