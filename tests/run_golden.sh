@@ -17,6 +17,9 @@ else
 fi
 pass=0; fail=0; failed=()
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/lipkit-golden.XXXXXX")
+# A failing case's $OUT is kept (moved under $kept) for diagnosis; the rest of
+# the scratch space goes.
+kept="${TMPDIR:-/tmp}/lipkit-golden-failed"
 trap 'rm -rf "$scratch"' EXIT
 for c in "${cases[@]}"; do
   name=${c#$root/tests/}
@@ -57,9 +60,12 @@ $(diff <(head -c 20000 "$f" | cat -v) <(head -c 20000 "$out/$b" | cat -v) | head
   fi
   if [ -z "$msg" ] && [ -f "$c/check" ]; then
     if ! ( cd "$c" && export OUT="$out" DATA="$root/tests/data" CASE="$c" \
-        PATH="$root/bin:$root/utils:$PATH" LC_ALL=C && bash -c "set -eo pipefail; source ./check" ) \
-        >"$out/check.log" 2>&1; then
-      msg="check failed: $(tail -5 "$out/check.log")"
+        PATH="$root/bin:$root/utils:$PATH" LC_ALL=C && \
+        bash -c "set -eo pipefail; PS4='+ check line \$LINENO: '; set -x; source ./check" ) >"$out/check.log" 2>&1; then
+      # The trace's last line of check is the command that failed.
+      line=$(grep -E '^\++ check line [0-9]+: ' "$out/check.log" | tail -1 | cut -c1-400)
+      msg="check failed at ${line#"${line%%check line*}"}
+$(grep -vE '^\++ check line ' "$out/check.log" | tail -5)"
     fi
   fi
   if [ -z "$msg" ]; then
@@ -68,6 +74,8 @@ $(diff <(head -c 20000 "$f" | cat -v) <(head -c 20000 "$out/$b" | cat -v) | head
     fail=$((fail + 1)); failed+=("$name")
     echo "FAIL golden $name: $msg"
     echo "  stderr: $(tail -3 "$out/stderr" | cut -c1-300)"
+    mkdir -p "$kept" && rm -rf "${kept:?}/$(basename "$out")" && mv "$out" "$kept/" &&
+      echo "  its \$OUT is kept in $kept/$(basename "$out")"
   fi
 done
 echo "golden: $pass passed, $fail failed"

@@ -69,7 +69,10 @@ cp "$lang/phones/optional_silence.int" "$dir/" 2>/dev/null || true
 
 if [ "$stage" -le -3 ]; then
   echo "$0: initializing monophone system."
-  feat_dim=$(feat-to-dim "$example_feats" -)
+  # One utterance is enough for the dimension; feat-to-dim stops reading
+  # after it, so a pipe over a whole split would end in a broken pipe.
+  head -n 1 "$sdata/1/feats.scp" > "$dir/example_feats.scp"
+  feat_dim=$(feat-to-dim "${example_feats//$sdata\/1\/feats.scp/$dir/example_feats.scp}" -)
   shared=
   [ -f "$lang/phones/sets.int" ] && shared="--shared-phones=$lang/phones/sets.int"
   $cmd "$dir/log/init.log" \

@@ -183,7 +183,7 @@ if run_stage 9; then
   for f in /usr/share/pocketsphinx/test/data/librivox/*.wav; do [ -f "$f" ] && clips+=("$f"); done
   clips=("${clips[@]:0:$real_clips}")
   for f in hello-world demo-thanks; do
-    [ -f "/usr/share/asterisk/sounds/en/$f.wav" ] && clips+=("/usr/share/asterisk/sounds/en/$f.wav")
+    [ -f "/usr/share/asterisk/sounds/en_US_f_Allison/$f.wav" ] && clips+=("/usr/share/asterisk/sounds/en_US_f_Allison/$f.wav")
   done
   [ "${#clips[@]}" -gt 0 ] || err "no real speech found (install pocketsphinx-testdata, asterisk-core-sounds-en-wav: make deps)"
   for f in "${clips[@]}"; do

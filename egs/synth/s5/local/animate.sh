@@ -30,7 +30,7 @@ Options:
   --width W --height H    size of each rendered view (default ${width}x${height})
   --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
   --fbank-config F        compute-lmfb options (default: <regressor-dir>/fbank.conf)
-e.g.: local/animate.sh exp/regress_am /usr/share/sounds/asterisk/hello-world.wav exp/animate/hello"
+e.g.: local/animate.sh exp/regress_am /usr/share/asterisk/sounds/en_US_f_Allison/hello-world.wav exp/animate/hello"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
 if [ $# -ne 3 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
