@@ -1,0 +1,74 @@
+// feat/voice-activity-detection.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include "feat/voice-activity-detection.h"
+
+#include <cmath>
+
+#include "base/log.h"
+
+namespace lipkit {
+
+void VadEnergyOptions::Register(OptionsItf *opts) {
+  opts->Register("vad-energy-threshold", &vad_energy_threshold,
+                 "Constant term in the energy threshold for VAD (also see "
+                 "--vad-energy-mean-scale)");
+  opts->Register("vad-energy-mean-scale", &vad_energy_mean_scale,
+                 "If this is set to s, to get the actual threshold we let m be "
+                 "the mean log-energy of the file, and use s*m + "
+                 "vad-energy-threshold");
+  opts->Register("vad-frames-context", &vad_frames_context,
+                 "Number of frames of context on each side of central frame, "
+                 "in window for which energy is monitored");
+  opts->Register("vad-proportion-threshold", &vad_proportion_threshold,
+                 "Parameter controlling the proportion of frames within the "
+                 "window that need to have more energy than the threshold");
+}
+
+void VadEnergyOptions::Validate() const {
+  if (!std::isfinite(vad_energy_threshold) ||
+      std::fabs(vad_energy_threshold) > 1e4f)
+    LK_ERR << "--vad-energy-threshold must be finite, within +-1e4, got "
+           << vad_energy_threshold;
+  if (!(vad_energy_mean_scale >= 0.0f && vad_energy_mean_scale <= 100.0f))
+    LK_ERR << "--vad-energy-mean-scale must be in [0, 100], got "
+           << vad_energy_mean_scale;
+  if (vad_frames_context < 0 || vad_frames_context > 10000)
+    LK_ERR << "--vad-frames-context must be in [0, 10000], got "
+           << vad_frames_context;
+  if (!(vad_proportion_threshold > 0.0f && vad_proportion_threshold < 1.0f))
+    LK_ERR << "--vad-proportion-threshold must be in (0, 1), got "
+           << vad_proportion_threshold;
+}
+
+void ComputeVadEnergy(const VadEnergyOptions &opts, const MatrixF &feats,
+                      VectorF *voiced) {
+  opts.Validate();
+  const Eigen::Index T = feats.rows();
+  voiced->setZero(T);
+  if (T == 0) return;
+  if (feats.cols() == 0) LK_ERR << "features have no column 0 (log energy)";
+  // Kaldi sums the float log energies in float (Vector::Sum).
+  float sum = 0.0f;
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const float e = feats(t, 0);
+    if (!std::isfinite(e))
+      LK_ERR << "log energy of frame " << t << " is " << e;
+    sum += e;
+  }
+  float threshold = opts.vad_energy_threshold;
+  if (opts.vad_energy_mean_scale != 0.0f)
+    threshold += opts.vad_energy_mean_scale * sum / static_cast<float>(T);
+  const int32 context = opts.vad_frames_context;
+  for (Eigen::Index t = 0; t < T; ++t) {
+    int32 num = 0, den = 0;
+    for (Eigen::Index t2 = t - context; t2 <= t + context; ++t2) {
+      if (t2 < 0 || t2 >= T) continue;
+      ++den;
+      if (feats(t2, 0) > threshold) ++num;
+    }
+    (*voiced)(t) = num >= den * opts.vad_proportion_threshold ? 1.0f : 0.0f;
+  }
+}
+
+}  // namespace lipkit

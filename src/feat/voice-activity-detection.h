@@ -1,0 +1,37 @@
+// feat/voice-activity-detection.h -- Kaldi's energy-based voice activity
+// detection (compute-vad): a frame is voiced when enough frames around it
+// have a log energy above a threshold relative to the utterance's mean.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_FEAT_VOICE_ACTIVITY_DETECTION_H_
+#define LIPKIT_FEAT_VOICE_ACTIVITY_DETECTION_H_
+
+#include "base/types.h"
+#include "matrix/matrix-common.h"
+#include "util/options-itf.h"
+
+namespace lipkit {
+
+/// Options of compute-vad (Kaldi's names and defaults).  The threshold is
+/// vad_energy_threshold + vad_energy_mean_scale * (mean log energy of the
+/// utterance), so with a mean scale the decision follows the recording's
+/// level rather than an absolute one.
+struct VadEnergyOptions {
+  float vad_energy_threshold = 5.0f;      ///< log energy, added to the scaled mean
+  float vad_energy_mean_scale = 0.5f;     ///< >= 0; 0: absolute threshold
+  int32 vad_frames_context = 0;           ///< frames each side that vote
+  float vad_proportion_threshold = 0.6f;  ///< in (0, 1): share of votes needed
+  void Register(OptionsItf *opts);
+  void Validate() const;
+};
+
+/// voiced(t) is 1 or 0 for each row of feats, whose column 0 is the log
+/// energy (MFCCs with --use-energy=true, Kaldi's default).  Throws if feats
+/// has no column or a non-finite log energy (naming the frame).  An empty
+/// matrix gives an empty vector.
+void ComputeVadEnergy(const VadEnergyOptions &opts, const MatrixF &feats,
+                      VectorF *voiced);
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_FEAT_VOICE_ACTIVITY_DETECTION_H_
