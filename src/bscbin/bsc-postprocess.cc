@@ -8,6 +8,7 @@
 
 #include "base/log.h"
 #include "bsc/bsc-names.h"
+#include "bsc/bsc-rest-gate.h"
 #include "matrix/table-types.h"
 #include "util/parse-options.h"
 
@@ -23,7 +24,10 @@ int main(int argc, char *argv[]) {
         "--extra-scale-names and by --scales-file; clamping to [0, 1].\n"
         "Frames beyond an utterance's ends count as copies of its first and\n"
         "last frames.  --online runs the streaming form (same numbers; output\n"
-        "delay printed with --verbose=1).\n"
+        "delay printed with --verbose=1).  With --vad-rspecifier (compute-vad\n"
+        "at the BSC rate) the face goes to rest in pauses longer than\n"
+        "--vad-min-silence: the coefficients are multiplied by a gain that\n"
+        "falls from 1 in speech to 0 over --vad-ramp seconds (before clamping).\n"
         "\n"
         "Usage: bsc-postprocess [options] --names=<names-file> "
         "<bsc-rspecifier> <bsc-wspecifier>\n"
@@ -31,9 +35,18 @@ int main(int argc, char *argv[]) {
         "ark:tests/data/bsc/pred32.txt ark,t:-\n";
     ParseOptions po(usage);
     BscPostprocessOptions opts;
-    std::string names_file;
+    std::string names_file, vad_rspecifier;
     bool online = false;
+    int32 length_tolerance = 2;
+    BscRestGateOptions gate_opts;
     opts.Register(&po);
+    gate_opts.Register(&po);
+    po.Register("vad-rspecifier", &vad_rspecifier,
+                "Per-utterance voice activity (1 speech, 0 pause; compute-vad "
+                "at the BSC rate): the face rests in the pauses");
+    po.Register("length-tolerance", &length_tolerance,
+                "Frames by which the voice activity may be shorter or longer "
+                "than the BSCs (a different framing of the same audio)");
     po.Register("names", &names_file,
                 "Names file of the input columns (required), e.g. "
                 "conf/bsc_names_speech32.txt");
@@ -46,6 +59,15 @@ int main(int argc, char *argv[]) {
     }
     if (names_file.empty()) LK_ERR << "--names is required";
     opts.Validate();
+    gate_opts.Validate();
+    if (length_tolerance < 0 || length_tolerance > 1000)
+      LK_ERR << "--length-tolerance must be in [0, 1000], got " << length_tolerance;
+    if (online && !vad_rspecifier.empty())
+      LK_ERR << "--vad-rspecifier needs the whole utterance (a pause is known "
+                "to be long only at its end); it cannot be used with --online";
+    RandomAccessBaseFloatVectorReader vad_reader;
+    if (!vad_rspecifier.empty() && !vad_reader.Open(vad_rspecifier))
+      LK_ERR << "cannot open --vad-rspecifier " << vad_rspecifier;
     BscNames names = BscNames::Read(names_file);
     VectorD scales = ComputeBscScales(opts, names);
     std::unique_ptr<OnlineBscPostprocessor> streamer;
@@ -77,6 +99,17 @@ int main(int argc, char *argv[]) {
           streamer->InputFinished();
           while (streamer->GetFrame(&frame))
             out.row(t_out++) = frame.transpose();
+        } else if (vad_reader.IsOpen()) {
+          if (!vad_reader.HasKey(key))
+            LK_ERR << "no voice activity in " << vad_rspecifier;
+          VectorF gain;
+          ComputeRestGate(gate_opts, vad_reader.Value(key), &gain);
+          // The gain goes in before clamping: clamp after it as usual.
+          BscPostprocessOptions unclamped = opts;
+          unclamped.clamp = false;
+          PostprocessBsc(unclamped, scales, in, &out);
+          ApplyRestGate(gain, length_tolerance, &out);
+          if (opts.clamp) out = out.cwiseMax(opts.clamp_min).cwiseMin(opts.clamp_max);
         } else {
           PostprocessBsc(opts, scales, in, &out);
         }

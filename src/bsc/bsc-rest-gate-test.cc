@@ -1,0 +1,88 @@
+// bsc/bsc-rest-gate-test.cc -- the rest gate: short pauses bridged, long
+// ones at rest, a raised-cosine ramp (exact values, 1e-6).
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include "bsc/bsc-rest-gate.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "base/log.h"
+
+namespace lipkit {
+namespace {
+
+VectorF Vad(const std::string &s) {  // "1110001" -> frames
+  VectorF v(s.size());
+  for (size_t i = 0; i < s.size(); ++i) v(i) = s[i] == '1' ? 1.0f : 0.0f;
+  return v;
+}
+
+BscRestGateOptions Opts(float min_silence_frames, float ramp_frames) {
+  BscRestGateOptions o;
+  o.frame_rate = 10.0f;  // one frame = 0.1 s keeps the numbers readable
+  o.min_silence = min_silence_frames / 10.0f;
+  o.ramp = ramp_frames / 10.0f;
+  return o;
+}
+
+TEST(ComputeRestGate, ShortInnerPausesCountAsSpeech) {
+  VectorF g;
+  // An inner pause of 2 frames is below 3: bridged.  One of 3 is a pause.
+  ComputeRestGate(Opts(3, 0), Vad("1100110001"), &g);
+  const float want[] = {1, 1, 1, 1, 1, 1, 0, 0, 0, 1};
+  for (int t = 0; t < 10; ++t) EXPECT_FLOAT_EQ(g(t), want[t]) << t;
+}
+
+TEST(ComputeRestGate, PausesAtTheEndsRestHoweverShort) {
+  VectorF g;
+  ComputeRestGate(Opts(5, 0), Vad("0110"), &g);
+  const float want[] = {0, 1, 1, 0};
+  for (int t = 0; t < 4; ++t) EXPECT_FLOAT_EQ(g(t), want[t]) << t;
+}
+
+TEST(ComputeRestGate, RaisedCosineRampOnBothSides) {
+  VectorF g;
+  ComputeRestGate(Opts(0, 4), Vad("1000000001"), &g);
+  auto ramp = [](int d) { return d >= 4 ? 0.0 : 0.5 * (1 + std::cos(M_PI * d / 4.0)); };
+  const int dist[] = {0, 1, 2, 3, 4, 4, 3, 2, 1, 0};
+  for (int t = 0; t < 10; ++t) EXPECT_NEAR(g(t), ramp(dist[t]), 1e-6) << t;
+  EXPECT_NEAR(g(1), 0.5 * (1 + std::sqrt(0.5)), 1e-6);
+}
+
+TEST(ComputeRestGate, NoSpeechAtAllIsRestEverywhere) {
+  VectorF g;
+  ComputeRestGate(Opts(3, 2), Vad("0000"), &g);
+  EXPECT_FLOAT_EQ(g.maxCoeff(), 0.0f);
+  ComputeRestGate(Opts(3, 2), VectorF(0), &g);
+  EXPECT_EQ(g.size(), 0);
+}
+
+TEST(ComputeRestGate, RejectsNaNAndBadOptions) {
+  VectorF v = Vad("101"), g;
+  v(1) = std::nanf("");
+  EXPECT_THROW(ComputeRestGate(Opts(1, 1), v, &g), Error);
+  BscRestGateOptions o;
+  o.ramp = std::nanf("");
+  EXPECT_THROW(o.Validate(), Error);
+  o = BscRestGateOptions();
+  o.min_silence = -1;
+  EXPECT_THROW(o.Validate(), Error);
+}
+
+TEST(ApplyRestGate, ScalesRowsAndToleratesAFewFrames) {
+  MatrixF m = MatrixF::Constant(4, 2, 0.8f);
+  VectorF g(3);
+  g << 1.0f, 0.5f, 0.0f;
+  ApplyRestGate(g, 1, &m);
+  EXPECT_FLOAT_EQ(m(0, 1), 0.8f);
+  EXPECT_FLOAT_EQ(m(1, 0), 0.4f);
+  EXPECT_FLOAT_EQ(m(2, 1), 0.0f);
+  EXPECT_FLOAT_EQ(m(3, 0), 0.0f);  // the missing frame takes the last gain
+  MatrixF n = MatrixF::Constant(6, 2, 1.0f);
+  EXPECT_THROW(ApplyRestGate(g, 2, &n), Error);
+}
+
+}  // namespace
+}  // namespace lipkit

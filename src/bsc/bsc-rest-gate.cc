@@ -1,0 +1,94 @@
+// bsc/bsc-rest-gate.cc
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#include "bsc/bsc-rest-gate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "base/log.h"
+
+namespace lipkit {
+
+void BscRestGateOptions::Register(OptionsItf *opts) {
+  opts->Register("vad-min-silence", &min_silence,
+                 "Seconds: with --vad-rspecifier, pauses shorter than this "
+                 "count as speech (the mouth rests only in longer ones)");
+  opts->Register("vad-ramp", &ramp,
+                 "Seconds over which the mouth goes to rest after speech "
+                 "(and leaves it before speech), a raised cosine");
+  opts->Register("vad-frame-rate", &frame_rate,
+                 "Frames per second of the BSCs and of the VAD decisions");
+}
+
+void BscRestGateOptions::Validate() const {
+  if (!(min_silence >= 0.0f && min_silence <= 60.0f))
+    LK_ERR << "--vad-min-silence must be in [0, 60] seconds, got "
+           << min_silence;
+  if (!(ramp >= 0.0f && ramp <= 10.0f))
+    LK_ERR << "--vad-ramp must be in [0, 10] seconds, got " << ramp;
+  if (!(frame_rate >= 1.0f && frame_rate <= 1000.0f))
+    LK_ERR << "--vad-frame-rate must be in [1, 1000], got " << frame_rate;
+}
+
+void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
+                     VectorF *gain) {
+  opts.Validate();
+  const Eigen::Index T = voiced.size();
+  std::vector<bool> speech(T);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    if (!std::isfinite(voiced(t)))
+      LK_ERR << "voice activity of frame " << t << " is " << voiced(t);
+    speech[t] = voiced(t) > 0.5f;
+  }
+  // Short pauses between speech count as speech.  A pause at either end of
+  // the utterance is a real rest however short it is.
+  const double min_frames = opts.min_silence * opts.frame_rate;
+  for (Eigen::Index t = 0; t < T;) {
+    if (speech[t]) { ++t; continue; }
+    Eigen::Index end = t;
+    while (end < T && !speech[end]) ++end;
+    if (t > 0 && end < T && static_cast<double>(end - t) < min_frames)
+      std::fill(speech.begin() + t, speech.begin() + end, true);
+    t = end;
+  }
+  // Distance to the nearest speech frame, forwards then backwards.
+  const Eigen::Index kFar = std::numeric_limits<int32>::max() / 2;
+  std::vector<Eigen::Index> dist(T, kFar);
+  Eigen::Index last = -kFar;
+  for (Eigen::Index t = 0; t < T; ++t) {
+    if (speech[t]) last = t;
+    dist[t] = std::min(dist[t], t - last);
+  }
+  last = T + kFar;
+  for (Eigen::Index t = T - 1; t >= 0; --t) {
+    if (speech[t]) last = t;
+    dist[t] = std::min(dist[t], last - t);
+  }
+  const double ramp_frames = opts.ramp * opts.frame_rate;
+  gain->resize(T);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    double g;
+    if (dist[t] == 0) {
+      g = 1.0;
+    } else if (dist[t] >= kFar / 2 || static_cast<double>(dist[t]) >= ramp_frames) {
+      g = 0.0;
+    } else {
+      g = 0.5 * (1.0 + std::cos(M_PI * static_cast<double>(dist[t]) / ramp_frames));
+    }
+    (*gain)(t) = static_cast<float>(g);
+  }
+}
+
+void ApplyRestGate(const VectorF &gain, int32 tolerance, MatrixF *bsc) {
+  const Eigen::Index T = bsc->rows();
+  if (std::abs(static_cast<long>(gain.size() - T)) > tolerance)
+    LK_ERR << "the voice activity has " << gain.size() << " frames, the BSCs "
+           << T << " (tolerance " << tolerance << ")";
+  if (T > 0 && gain.size() == 0) LK_ERR << "the voice activity is empty";
+  for (Eigen::Index t = 0; t < T; ++t)
+    bsc->row(t) *= gain(std::min<Eigen::Index>(t, gain.size() - 1));
+}
+
+}  // namespace lipkit

@@ -1,0 +1,48 @@
+// bsc/bsc-rest-gate.h -- brings the face to rest where nobody speaks.
+//
+// A network trained on speech predicts something for every frame; in the
+// pauses of real recordings (breath, room noise, a telephone line) that is
+// often a half-open mouth.  The gate takes a per-frame voice activity
+// decision (compute-vad at the BSC rate) and multiplies the coefficients
+// by a gain that is 1 in speech and falls to 0 (the neutral, closed face)
+// in pauses:
+//   1. pauses shorter than min_silence seconds count as speech (the closure
+//      of a stop or a short gap between words must not shut the mouth);
+//   2. in a longer pause the gain falls with the distance d (frames) to the
+//      nearest speech frame, a raised cosine over ramp seconds:
+//      g = (1 + cos(pi * min(d / ramp_frames, 1))) / 2, so the mouth closes
+//      smoothly after speech and opens smoothly before it.
+//
+// Licensed under the Apache License, Version 2.0 (see COPYING).
+#ifndef LIPKIT_BSC_BSC_REST_GATE_H_
+#define LIPKIT_BSC_BSC_REST_GATE_H_
+
+#include "base/types.h"
+#include "matrix/matrix-common.h"
+#include "util/options-itf.h"
+
+namespace lipkit {
+
+struct BscRestGateOptions {
+  float min_silence = 0.15f;  ///< seconds; shorter pauses count as speech
+  float ramp = 0.1f;          ///< seconds over which the gain falls to 0
+  float frame_rate = 60.0f;   ///< frames per second of the BSCs and the VAD
+  /// Registers --vad-min-silence, --vad-ramp, --vad-frame-rate.
+  void Register(OptionsItf *opts);
+  void Validate() const;
+};
+
+/// Per-frame gain in [0, 1] from voiced (1 speech, 0 pause, one entry per
+/// frame; any value above 0.5 is speech).  With no voiced frame at all the
+/// gain is 0 everywhere.
+void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
+                     VectorF *gain);
+
+/// bsc.row(t) *= gain(t).  gain may be up to `tolerance` frames shorter or
+/// longer than bsc (a different framing of the same audio): missing frames
+/// take its last value.  Throws otherwise.
+void ApplyRestGate(const VectorF &gain, int32 tolerance, MatrixF *bsc);
+
+}  // namespace lipkit
+
+#endif  // LIPKIT_BSC_BSC_REST_GATE_H_
