@@ -25,11 +25,17 @@ void LipMetricsOptions::Register(OptionsItf *opts) {
                  "are not lip vertices, mm");
   opts->Register("closed-mm", &closed_mm,
                  "A mouth opening below this counts as closed lips, mm");
+  opts->Register("open-mm", &open_mm,
+                 "A mouth opening of at least this counts as lips apart, mm");
 }
 
 void LipMetricsOptions::Validate() const {
   if (!(lip_depth_mm > 0)) LK_ERR << "--lip-depth-mm must be positive, got " << lip_depth_mm;
-  if (!(closed_mm > 0)) LK_ERR << "--closed-mm must be positive, got " << closed_mm;
+  if (!(closed_mm > 0 && closed_mm <= 100))
+    LK_ERR << "--closed-mm must be in (0, 100] mm, got " << closed_mm;
+  if (!(open_mm >= closed_mm && open_mm <= 100))
+    LK_ERR << "--open-mm must be in [--closed-mm, 100] mm, got " << open_mm;
+  if (!(lip_depth_mm <= 1000)) LK_ERR << "--lip-depth-mm must be at most 1000, got " << lip_depth_mm;
   if (ParseIndexList(opening_landmarks, "--opening-landmarks").size() != 2)
     LK_ERR << "--opening-landmarks needs exactly two indices, got '" << opening_landmarks << "'";
   if (ParseIndexList(lip_landmarks, "--lip-landmarks").size() < 3)
@@ -132,31 +138,38 @@ void ComputeLipFrames(const BlendshapeModel &model,
 std::vector<int32> ClassifyLipFrames(const std::vector<TimeInterval> &bilabials,
                                      const std::vector<TimeInterval> &pauses,
                                      int32 num_frames, double frame_rate,
-                                     double core, double pause_margin) {
+                                     double core, double pause_margin,
+                                     const std::vector<TimeInterval> &vowels) {
   LK_ASSERT(frame_rate > 0 && core > 0 && core <= 1 && pause_margin >= 0);
-  std::vector<int32> cls(num_frames, 0);
+  std::vector<int32> cls(num_frames, kLipOther);
   for (const TimeInterval &p : pauses) {
     // The 1e-9 s slack keeps a frame that falls exactly on an end inside.
     double a = p.start + pause_margin - 1e-9, b = p.end - pause_margin + 1e-9;
     for (int32 t = std::max(0, static_cast<int32>(std::ceil(a * frame_rate)));
          t < num_frames && t / frame_rate <= b; ++t)
-      if (t / frame_rate >= a) cls[t] = 2;
+      if (t / frame_rate >= a) cls[t] = kLipPause;
   }
-  for (const TimeInterval &p : bilabials) {
-    double half = 0.5 * core * (p.end - p.start), mid = 0.5 * (p.start + p.end);
-    double a = mid - half - 1e-9, b = mid + half + 1e-9;
-    for (int32 t = std::max(0, static_cast<int32>(std::ceil(a * frame_rate)));
-         t < num_frames && t / frame_rate <= b; ++t)
-      if (t / frame_rate >= a) cls[t] = 1;
-  }
+  auto mark_core = [&](const std::vector<TimeInterval> &segs, int32 c) {
+    for (const TimeInterval &p : segs) {
+      double half = 0.5 * core * (p.end - p.start), mid = 0.5 * (p.start + p.end);
+      double a = mid - half - 1e-9, b = mid + half + 1e-9;
+      for (int32 t = std::max(0, static_cast<int32>(std::ceil(a * frame_rate)));
+           t < num_frames && t / frame_rate <= b; ++t)
+        if (t / frame_rate >= a) cls[t] = c;
+    }
+  };
+  mark_core(vowels, kLipVowel);
+  mark_core(bilabials, kLipBilabial);
   return cls;
 }
 
 void LipMetricsAccumulator::Add(const LipFrames &f, const std::vector<int32> &frame_class,
-                                float closed_mm) {
+                                float closed_mm, float open_mm,
+                                const std::vector<bool> &voiced) {
   const Eigen::Index T = f.max_error.size();
   LK_ASSERT(f.opening_ref.size() == T && f.opening_pred.size() == T);
   LK_ASSERT(frame_class.empty() || static_cast<Eigen::Index>(frame_class.size()) == T);
+  LK_ASSERT(voiced.empty() || static_cast<Eigen::Index>(voiced.size()) == T);
   for (Eigen::Index t = 0; t < T; ++t) {
     double r = f.opening_ref(t), p = f.opening_pred(t);
     frames += 1;
@@ -166,15 +179,24 @@ void LipMetricsAccumulator::Add(const LipFrames &f, const std::vector<int32> &fr
     sum_rr += r * r;
     sum_pp += p * p;
     sum_rp += r * p;
-    int32 c = frame_class.empty() ? 0 : frame_class[t];
-    if (c == 1) {
+    int32 c = frame_class.empty() ? kLipOther : frame_class[t];
+    if (c == kLipBilabial) {
       bilabial_frames += 1;
       bilabial_closed_pred += p < closed_mm;
       bilabial_closed_ref += r < closed_mm;
-    } else if (c == 2) {
+    } else if (c == kLipPause) {
       pause_frames += 1;
       pause_closed_pred += p < closed_mm;
       pause_closed_ref += r < closed_mm;
+    } else if (c == kLipVowel) {
+      vowel_frames += 1;
+      vowel_open_pred += p >= open_mm;
+      vowel_open_ref += r >= open_mm;
+    }
+    if (!voiced.empty() && voiced[t]) {
+      speech_frames += 1;
+      speech_open_pred += p >= open_mm;
+      speech_open_ref += r >= open_mm;
     }
   }
 }
@@ -204,6 +226,18 @@ double LipMetricsAccumulator::PauseClosurePred() const {
 }
 double LipMetricsAccumulator::PauseClosureRef() const {
   return Ratio(pause_closed_ref, pause_frames);
+}
+double LipMetricsAccumulator::VowelOpeningPred() const {
+  return Ratio(vowel_open_pred, vowel_frames);
+}
+double LipMetricsAccumulator::VowelOpeningRef() const {
+  return Ratio(vowel_open_ref, vowel_frames);
+}
+double LipMetricsAccumulator::SpeechOpeningPred() const {
+  return Ratio(speech_open_pred, speech_frames);
+}
+double LipMetricsAccumulator::SpeechOpeningRef() const {
+  return Ratio(speech_open_ref, speech_frames);
 }
 
 }  // namespace lipkit

@@ -14,7 +14,11 @@
 //    reference and prediction;
 //  - lip closure: a frame is "closed" when the opening is below a threshold;
 //    the share of closed frames at bilabial phones (p, b, m) and in pauses,
-//    where lips ought to be shut, for the prediction and the reference.
+//    where lips ought to be shut, for the prediction and the reference;
+//  - lip opening: a frame is "open" when the opening is at least --open-mm;
+//    the share of open frames in the middle of vowels and, with a voice
+//    activity decision, over all speech frames.  Closure alone can be had by
+//    never opening the mouth; the two together cannot.
 //
 // Lip vertices are those of the neutral mesh inside the outer lip contour
 // (a ring of landmarks, seen along the camera axis) and not more than
@@ -43,6 +47,7 @@ struct LipMetricsOptions {
   std::string opening_landmarks = "61,64";  // inner upper and inner lower lip midpoints
   float lip_depth_mm = 8.0f;   // vertices further behind the contour are not lips
   float closed_mm = 2.0f;      // an opening below this is a closed mouth (jawOpen 1 opens about 23 mm)
+  float open_mm = 3.0f;        // an opening of at least this is an open mouth
   void Register(OptionsItf *opts);
   void Validate() const;
 };
@@ -76,14 +81,25 @@ struct TimeInterval {
   double start = 0.0, end = 0.0;
 };
 
-/// Frame classes for LipMetricsAccumulator::Add: frame t (the instant
-/// t / frame_rate) is 1 when it lies in the middle `core` fraction of a
-/// bilabial interval, else 2 when it lies in a pause interval at least
-/// `pause_margin` seconds from both its ends, else 0.
+/// Frame classes of LipMetricsAccumulator::Add.
+enum LipFrameClass : int32 {
+  kLipOther = 0,
+  kLipBilabial = 1,  ///< middle of p, b, m: lips should be closed
+  kLipPause = 2,     ///< inside a pause: lips should be closed
+  kLipVowel = 3,     ///< middle of a vowel: lips should be apart
+  kLipSpeech = 4     ///< other voiced frames (voice activity): mostly apart
+};
+
+/// Frame classes: frame t (the instant t / frame_rate) is kLipBilabial when
+/// it lies in the middle `core` fraction of a bilabial interval, else
+/// kLipVowel in the middle `core` fraction of a vowel interval, else
+/// kLipPause in a pause interval at least `pause_margin` seconds from both
+/// its ends, else kLipOther.
 std::vector<int32> ClassifyLipFrames(const std::vector<TimeInterval> &bilabials,
                                      const std::vector<TimeInterval> &pauses,
                                      int32 num_frames, double frame_rate,
-                                     double core, double pause_margin);
+                                     double core, double pause_margin,
+                                     const std::vector<TimeInterval> &vowels = {});
 
 /// Sums over utterances, and the summary figures.
 struct LipMetricsAccumulator {
@@ -92,11 +108,16 @@ struct LipMetricsAccumulator {
   double sum_r = 0, sum_p = 0, sum_rr = 0, sum_pp = 0, sum_rp = 0;
   double bilabial_frames = 0, bilabial_closed_pred = 0, bilabial_closed_ref = 0;
   double pause_frames = 0, pause_closed_pred = 0, pause_closed_ref = 0;
+  double vowel_frames = 0, vowel_open_pred = 0, vowel_open_ref = 0;
+  // Speech frames of the voice activity, vowels and bilabials included.
+  double speech_frames = 0, speech_open_pred = 0, speech_open_ref = 0;
 
   /// Adds one utterance's frames.  `frame_class` (empty, or one entry per
-  /// frame) marks frames as 0 other, 1 bilabial, 2 pause.
+  /// frame) holds LipFrameClass values; `voiced` (empty, or one entry per
+  /// frame) marks the speech frames of a voice activity decision.
   void Add(const LipFrames &f, const std::vector<int32> &frame_class,
-           float closed_mm);
+           float closed_mm, float open_mm = 3.0f,
+           const std::vector<bool> &voiced = {});
   double LipVertexError() const { return frames > 0 ? sum_max_error / frames : 0.0; }
   /// NaN when either opening is constant or there are under 2 frames.
   double OpeningCorrelation() const;
@@ -104,6 +125,10 @@ struct LipMetricsAccumulator {
   double BilabialClosureRef() const;
   double PauseClosurePred() const;
   double PauseClosureRef() const;
+  double VowelOpeningPred() const;
+  double VowelOpeningRef() const;
+  double SpeechOpeningPred() const;
+  double SpeechOpeningRef() const;
 };
 
 }  // namespace lipkit
