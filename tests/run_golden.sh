@@ -17,10 +17,10 @@ else
 fi
 pass=0; fail=0; failed=()
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/lipkit-golden.XXXXXX")
-# A failing case's $OUT is kept (moved under $kept) for diagnosis; the rest of
-# the scratch space goes.
-kept="${TMPDIR:-/tmp}/lipkit-golden-failed"
-trap 'rm -rf "$scratch"' EXIT
+# A passing case's $OUT is removed at once; a failing one's is kept where it
+# ran (its outputs may name their own paths) and the scratch directory stays
+# for diagnosis.
+trap '[ "$fail" -gt 0 ] || rm -rf "$scratch"' EXIT
 for c in "${cases[@]}"; do
   name=${c#$root/tests/}
   out="$scratch/$(echo "$name" | tr / _)"
@@ -70,12 +70,12 @@ $(grep -vE '^\++ check line ' "$out/check.log" | tail -5)"
   fi
   if [ -z "$msg" ]; then
     pass=$((pass + 1))
+    rm -rf "$out"
   else
     fail=$((fail + 1)); failed+=("$name")
     echo "FAIL golden $name: $msg"
     echo "  stderr: $(tail -3 "$out/stderr" | cut -c1-300)"
-    mkdir -p "$kept" && rm -rf "${kept:?}/$(basename "$out")" && mv "$out" "$kept/" &&
-      echo "  its \$OUT is kept in $kept/$(basename "$out")"
+    echo "  its \$OUT is kept: $out"
   fi
 done
 echo "golden: $pass passed, $fail failed"

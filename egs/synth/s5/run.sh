@@ -8,17 +8,24 @@
 #
 # Stages (each says what it starts and where its logs are):
 #   0  AM corpus: TTS voices reading sentences, the engines' phone timings
-#      as truth (local/make_corpus.sh); dictionary and lang directory
+#      as truth (local/make_corpus.sh); dictionary and lang directory; with
+#      --augment true a degraded copy of every training utterance (noise,
+#      reverberation, telephone band, level: utils/augment_data_dir.sh)
 #   1  MFCC + CMVN for the GMM
-#   2  monophone GMM-HMM, flat start (steps/train_mono.sh); alignments
-#      (steps/align_si.sh)
+#   2  GMM-HMM stages of the paper's section 3.1: monophones from a flat
+#      start (steps/train_mono.sh), delta triphones (steps/train_deltas.sh),
+#      LDA+MLLT (steps/train_lda_mllt.sh), SAT with fMLLR
+#      (steps/train_sat.sh), alignments of each from the one before and the
+#      final tied-triphone (senone) alignments (steps/align_fmllr.sh);
+#      --am-targets mono stops after the monophones
 #   3  DNN acoustic model on 40 log mel filterbanks at 60 fps, cross-entropy
 #      on the senone alignments moved to 60 fps (steps/train_nnet.sh);
 #      held-out speakers' frame accuracy
 #   4  sMBR sequence training of the DNN (steps/train_nnet_smbr.sh; run
-#      with --smbr true)
+#      with --smbr true; its denominator graph needs context-independent
+#      pdfs, so it runs with --am-targets mono)
 #   5  AV corpus audio: new voices (subjects) and new sentences; 60 fps
-#      filterbanks
+#      filterbanks (of degraded copies of the training subjects' too)
 #   6  AV corpus faces: per subject a face, personalisation from RGB-D,
 #      ground truth from the phone timings rendered to RGB-D and fitted
 #      (local/make_av_corpus.sh): fitted labels for training
@@ -34,6 +41,8 @@ size=quick
 nj=2
 cmd=""
 smbr=false
+am_targets=sat
+augment=true
 seed=1
 usage="Usage: ./run.sh [options]   (from egs/synth/s5, after make at the top)
 Options:
@@ -45,7 +54,13 @@ Options:
   --stage N --stop-stage M  run stages N..M (default $stage..$stop_stage)
   --nj N                    parallel jobs (default $nj)
   --cmd CMD                 job runner (default utils/run.pl; utils/slurm.pl)
-  --smbr BOOL               run stage 4, sMBR training (default $smbr)
+  --am-targets sat|mono     the DNN's targets: tied-triphone senones of the SAT
+                            stage (the paper's) or monophone pdfs (default $am_targets)
+  --augment BOOL            train the networks on clean and degraded speech (one
+                            noisy, reverberant, telephone-band or quieter copy of
+                            every training utterance; default $augment)
+  --smbr BOOL               run stage 4, sMBR training (default $smbr; needs
+                            --am-targets mono)
   --seed N                  seed of the corpora (default $seed)
 e.g.: ./run.sh --size tiny"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -56,22 +71,29 @@ if [ $# -ne 0 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
 [ -n "$cmd" ] || cmd=utils/run.pl
 root="$LIPKIT_ROOT"
 err() { echo "run.sh: $*" >&2; exit 1; }
+case "$am_targets" in sat|mono) ;; *) err "--am-targets must be sat or mono, got '$am_targets'" ;; esac
+if $smbr && [ "$am_targets" != mono ]; then
+  err "--smbr true needs --am-targets mono: the sMBR denominator graph is built over context-independent pdfs and cannot expand triphone context yet"
+fi
 
 case "$size" in
   tiny)
     am_spk=6; am_utts=4; totgauss=200; mono_iters=10
+    tri_leaves="100 150 200"; tri_gauss="400 600 800"; tri_iters=10
     nn_opts="--hidden-dim 64 --num-hidden 2 --bottleneck-dim 32 --conv-filters 0 --learn-rate 0.002 --momentum 0 --max-iters 2"
     av_spk=4; av_utts=3; av_res="--width 160 --height 120 --pers-frames 8"
     reg_opts="--max-iters=3 --min-iters=2"; render="--width 96 --height 96"
     real_clips=1 ;;
   quick)
     am_spk=24; am_utts=20; totgauss=1000; mono_iters=40
+    tri_leaves="400 600 800"; tri_gauss="3000 5000 7000"; tri_iters=35
     nn_opts="--hidden-dim 512 --num-hidden 5 --bottleneck-dim 512 --conv-filters 64 --learn-rate 0.0005 --momentum 0 --max-iters 10"
     av_spk=12; av_utts=25; av_res="--width 320 --height 240"
     reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 240 --height 240"
     real_clips=3 ;;
   large)
     am_spk=100; am_utts=60; totgauss=2000; mono_iters=40
+    tri_leaves="1500 2500 3500"; tri_gauss="15000 25000 40000"; tri_iters=35
     nn_opts="--max-iters 15"
     av_spk=40; av_utts=40; av_res="--width 640 --height 480"
     reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 320 --height 320"
@@ -95,6 +117,10 @@ if run_stage 0; then
     --utts-per-speaker "$am_utts" corpus data
   local/prepare_dict.sh data/{train,dev,test}/text data/local/dict
   utils/prepare_lang.sh data/local/dict '<unk>' data/local/lang_tmp data/lang
+  if $augment; then
+    rm -rf data/train_aug
+    utils/augment_data_dir.sh --seed "$seed" --keep-original true data/train data/train_aug
+  fi
 fi
 
 if run_stage 1; then
@@ -111,19 +137,51 @@ if run_stage 2; then
   steps/train_mono.sh --nj "$nj" --cmd "$cmd" --totgauss "$totgauss" --num-iters "$mono_iters" \
     data/train data/lang exp/mono
   steps/align_si.sh --nj "$nj" --cmd "$cmd" data/train data/lang exp/mono exp/mono_ali
+  if [ "$am_targets" = sat ]; then
+    read -r l1 l2 l3 <<< "$tri_leaves"; read -r g1 g2 g3 <<< "$tri_gauss"
+    tri_opts=(--nj "$nj" --cmd "$cmd" --num-iters "$tri_iters" --max-iter-inc $((tri_iters * 25 / 35))
+              --realign-iters "$((tri_iters * 10 / 35)) $((tri_iters * 20 / 35)) $((tri_iters * 30 / 35))")
+    step 2 "delta triphones ($l1 leaves, $g1 Gaussians)" exp/tri1/log
+    steps/train_deltas.sh "${tri_opts[@]}" "$l1" "$g1" data/train data/lang exp/mono_ali exp/tri1
+    steps/align_si.sh --nj "$nj" --cmd "$cmd" data/train data/lang exp/tri1 exp/tri1_ali
+    step 2 "LDA+MLLT triphones ($l2 leaves, $g2 Gaussians)" exp/tri2/log
+    steps/train_lda_mllt.sh "${tri_opts[@]}" "$l2" "$g2" data/train data/lang exp/tri1_ali exp/tri2
+    steps/align_si.sh --nj "$nj" --cmd "$cmd" data/train data/lang exp/tri2 exp/tri2_ali
+    step 2 "speaker-adaptive training, fMLLR ($l3 leaves, $g3 Gaussians) and senone alignments" exp/tri3/log
+    steps/train_sat.sh "${tri_opts[@]}" "$l3" "$g3" data/train data/lang exp/tri2_ali exp/tri3
+    steps/align_fmllr.sh --nj "$nj" --cmd "$cmd" data/train data/lang exp/tri3 exp/tri3_ali
+  fi
+fi
+ali=exp/mono_ali
+[ "$am_targets" = mono ] || ali=exp/tri3_ali
+nn_data=data/train
+if $augment; then
+  # The degraded copies have their sources' lengths: their alignments are
+  # the sources' (the GMMs were trained on clean speech only).
+  nn_data=data/train_aug
+  if run_stage 3; then
+    [ -s data/train_aug/utt2orig ] || err "no data/train_aug (run stage 0 with --augment true)"
+    rm -rf "${ali}_aug"; mkdir -p "${ali}_aug"
+    for f in final.mdl tree; do [ -f "$ali/$f" ] && cp "$ali/$f" "${ali}_aug/"; done
+    copy-int-vector "ark:gunzip -c $ali/ali.*.gz |" ark,t:- 2> "${ali}_aug/copy.log" |
+      utils/map_table_keys.sh --keep-original true data/train_aug/utt2orig 2>> "${ali}_aug/copy.log" |
+      copy-int-vector ark,t:- "ark:| gzip -c > ${ali}_aug/ali.1.gz" 2>> "${ali}_aug/copy.log" ||
+      err "could not map the alignments to the degraded copies (see ${ali}_aug/copy.log)"
+  fi
+  ali="${ali}_aug"
 fi
 
 if run_stage 3; then
-  step 3 "DNN acoustic model, cross-entropy at 60 fps" exp/dnn/log
+  step 3 "DNN acoustic model, cross-entropy at 60 fps on the alignments of $ali ($nn_data)" exp/dnn/log
   # shellcheck disable=SC2086
   steps/train_nnet.sh --nj 1 --cmd "$cmd" --num-threads "$nj" --frame-rate 60 $nn_opts \
-    data/train data/lang exp/mono_ali exp/dnn
+    "$nn_data" data/lang "$ali" exp/dnn
 fi
 am=exp/dnn
 
 if run_stage 4 && $smbr; then
   step 4 "sMBR sequence training" exp/dnn_smbr/log
-  steps/train_nnet_smbr.sh --nj "$nj" --cmd "$cmd" exp/dnn exp/mono_ali exp/dnn_smbr
+  steps/train_nnet_smbr.sh --nj "$nj" --cmd "$cmd" exp/dnn "$ali" exp/dnn_smbr
 fi
 if $smbr && [ -s exp/dnn_smbr/final.nnet ]; then am=exp/dnn_smbr; fi
 
@@ -138,6 +196,13 @@ if run_stage 5; then
     compute-lmfb --config=conf/lmfb60.conf "scp:data/av/$s/wav.scp" \
       "ark,scp:$PWD/feats/av_fb60_$s.ark,data/av/$s/feats.scp" 2> "exp/make_feats/av_fb60_$s.log"
   done
+  if $augment; then
+    rm -rf data/av/train_degraded
+    utils/augment_data_dir.sh --seed "$seed" data/av/train data/av/train_degraded
+    compute-lmfb --config=conf/lmfb60.conf "scp:data/av/train_degraded/wav.scp" \
+      "ark,scp:$PWD/feats/av_fb60_train_degraded.ark,data/av/train_degraded/feats.scp" \
+      2> "exp/make_feats/av_fb60_train_degraded.log"
+  fi
 fi
 
 if run_stage 6; then
@@ -149,13 +214,27 @@ if run_stage 6; then
   done
 fi
 
+reg_train=data/av/train
+reg_labels=exp/av/train
+if $augment; then
+  # The regressors learn from clean and degraded audio with the same labels.
+  reg_train=data/av/train_aug
+  reg_labels=exp/av/train_aug
+  if run_stage 7; then
+    [ -s data/av/train_degraded/utt2orig ] || err "no data/av/train_degraded (run stage 5 with --augment true)"
+    mkdir -p "$reg_train" "$reg_labels"
+    sort -m data/av/train/feats.scp data/av/train_degraded/feats.scp > "$reg_train/feats.scp"
+    utils/map_table_keys.sh --keep-original true data/av/train_degraded/utt2orig \
+      < exp/av/train/bsc_fit.scp > "$reg_labels/bsc_fit.scp"
+  fi
+fi
 if run_stage 7; then
   for init in am rand; do
     d=exp/regress_$init
     step 7 "regressor from $([ $init = am ] && echo "the AM $am" || echo "a random start")" "$d/log"
     steps/train_regressor.sh --random-init "$([ $init = rand ] && echo true || echo false)" \
       --regress-opts "$reg_opts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
-      "$am" data/av/train exp/av/train data/av/dev exp/av/dev "$d"
+      "$am" "$reg_train" "$reg_labels" data/av/dev exp/av/dev "$d"
   done
 fi
 
@@ -191,6 +270,12 @@ if run_stage 9; then
     # shellcheck disable=SC2086
     local/animate.sh $render --face "$generic" exp/regress_am "$f" "exp/animate/$u"
   done
+  # No truth for real speech: closed lips in the pauses and open lips in the
+  # speech that the clips' energy VAD finds, raw, post-processed, and with
+  # the rest gate.
+  local/score_real.sh --face "$generic" exp/regress_am exp/animate/real.tsv exp/animate/*/ \
+    > exp/animate/real.md 2> exp/animate/score_real.log || err "scoring the real clips failed (see exp/animate/score_real.log)"
+  cat exp/animate/real.md >&2
 fi
 
 echo "run.sh: done in $(( $(date +%s) - start_time )) s." >&2

@@ -11,6 +11,7 @@ width=320
 height=320
 postprocess_config=""
 fbank_config=""
+rest_gate=false
 utt=""
 usage="Usage: local/animate.sh [options] <regressor-dir> <audio-file> <out-dir>
 <regressor-dir> holds final.nnet (nnet-regress output: filterbanks to BSCs)
@@ -18,6 +19,7 @@ and target_names.txt (its output columns, e.g. conf/bsc_names_speech32.txt).
 <audio-file> is anything sox reads (wav, flac, ogg, raw with options...), any
 rate, mono or not: it is converted to 16 kHz mono first.  Writes to <out-dir>:
   <utt>.raw.ark / <utt>.bsc.ark  network output / post-processed BSCs (Kaldi)
+  <utt>.vad.ark  voice activity at 60 fps (compute-mfcc | compute-vad)
   <utt>.csv    Live Link Face CSV (Unreal, Blender and Maya importers)
   <utt>.json   names, frame rate and frames
   <utt>.glb    glTF 2.0: the face with its blendshapes and the animation
@@ -30,6 +32,8 @@ Options:
   --width W --height H    size of each rendered view (default ${width}x${height})
   --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
   --fbank-config F        compute-lmfb options (default: <regressor-dir>/fbank.conf)
+  --rest-gate BOOL        bring the face to rest in pauses of the voice activity
+                          (bsc-postprocess --vad-rspecifier; default $rest_gate)
 e.g.: local/animate.sh exp/regress_am /usr/share/asterisk/sounds/en_US_f_Allison/hello-world.wav exp/animate/hello"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
@@ -65,7 +69,14 @@ echo "$utt $wav" > "$out/wav.scp"
 compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/compute-lmfb.log" |
   nnet-forward "$dir/final.nnet" ark:- ark:"$out/$utt.raw.ark" 2> "$out/log/nnet-forward.log" ||
   err "feature extraction or the network failed (see $out/log/compute-lmfb.log, nnet-forward.log)"
-bsc-postprocess --config="$postprocess_config" --names="$names" ark:"$out/$utt.raw.ark" \
+# Voice activity at the BSC rate: Kaldi's energy VAD on 60 fps MFCCs (the
+# same framing as the filterbanks, so frame t is the same instant).
+compute-mfcc --frame-rate=60 --dither=0 scp:"$out/wav.scp" ark:- 2> "$out/log/compute-vad.log" |
+  compute-vad ark:- ark:"$out/$utt.vad.ark" 2>> "$out/log/compute-vad.log" ||
+  err "voice activity detection failed (see $out/log/compute-vad.log)"
+gate=()
+if $rest_gate; then gate=(--vad-rspecifier=ark:"$out/$utt.vad.ark"); fi
+bsc-postprocess --config="$postprocess_config" --names="$names" "${gate[@]}" ark:"$out/$utt.raw.ark" \
   ark:"$out/$utt.bsc.ark" 2> "$out/log/bsc-postprocess.log" ||
   err "bsc-postprocess failed (see $out/log/bsc-postprocess.log)"
 frames="$(feat-to-len --print-args=false ark:"$out/$utt.bsc.ark" 2> /dev/null)"

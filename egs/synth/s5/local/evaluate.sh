@@ -5,15 +5,21 @@
 # output:
 #   MAE over the 32 speech shapes (the paper's Table 2), also against the
 #   fitted labels; lip vertex error (mean over frames of the largest lip
-#   vertex error, mm); lip closure at bilabials (p, b, m) and in pauses;
-#   correlation of predicted and true mouth opening (bsc-eval-lips on the
-#   face model).  A constant predictor (the training labels' mean) is the
-#   floor every model must beat.  With two regressors, compute-mann-whitney
-#   says whether their per-utterance errors differ.
+#   vertex error, mm); lip closure at bilabials (p, b, m) and in pauses of
+#   at least 150 ms; lips apart in the middle of vowels; correlation of
+#   predicted and true mouth opening (bsc-eval-lips on the face model).  A
+#   constant predictor (the training labels' mean) is the floor every model
+#   must beat; the fitted labels themselves are scored the same way (the
+#   diagnosis: closure lost in the labels, the regressor or the post-
+#   processing), and a per-subject table gives each test subject's label
+#   and pose error.  With two regressors, compute-mann-whitney says whether
+#   their per-utterance errors differ.
 set -euo pipefail
 face=""
 train_labels=""
 postprocess_config=""
+open_mm=3
+min_pause=0.15
 usage="Usage: local/evaluate.sh [options] <av-data-dir> <av-labels-dir> <out-dir> <regressor-dir>...
 <av-data-dir>: feats.scp (60 fps filterbanks) and phones.ctm of the test
 subjects; <av-labels-dir>: bsc_true.scp and bsc_fit.scp (local/make_av_corpus.sh);
@@ -24,6 +30,8 @@ Options:
   --face MODEL            face model for the lip metrics (default models/generic/generic.mdl)
   --train-labels RSPEC    training labels for the constant baseline (their mean; 51 columns)
   --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
+  --open-mm MM            lips apart: an opening of at least this (default $open_mm)
+  --min-pause S           pauses scored: at least this long, seconds (default $min_pause)
 e.g.: local/evaluate.sh --train-labels scp:exp/av/train/bsc_fit.scp data/av/test_fb60 exp/av/test exp/eval exp/regress_am exp/regress_rand"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
@@ -50,6 +58,7 @@ score() {
   compute-bsc-error --length-tolerance=2 --ref-names="$n51" --pred-names="$names" --subset="$s32" \
     scp:"$labels/bsc_fit.scp" "$pred" > "$d/mae_vs_fit.txt" 2> "$d/log.mae_fit"
   bsc-eval-lips --length-tolerance=2 --ref-names="$n51" --pred-names="$names" \
+    --open-mm="$open_mm" --min-pause="$min_pause" \
     --per-utt-wspecifier=ark,t:"$d/lve_utt.txt" "$face" scp:"$labels/bsc_true.scp" "$pred" \
     "$data/phones.ctm" > "$d/lips.txt" 2> "$d/log.lips"
   local mae maef
@@ -57,15 +66,23 @@ score() {
   maef="$(awk '$1 == "OVERALL" { print $2 }' "$d/mae_vs_fit.txt")"
   awk -v n="$name" -v mae="$mae" -v maef="$maef" '
     { v[$1] = $2 }
-    END { printf "%s\t%.4f\t%.4f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\t%.3f\n", n, mae, maef,
-            v["lip-vertex-error-mm"], v["mouth-opening-corr"], v["bilabial-closure-pred"],
-            v["bilabial-closure-ref"], v["pause-closure-pred"], v["pause-closure-ref"] }' \
+    function f(x) { return (x == "nan" || x == "") ? "nan" : sprintf("%.3f", x) }
+    END { printf "%s\t%.4f\t%.4f\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", n, mae, maef,
+            f(v["lip-vertex-error-mm"]), f(v["mouth-opening-corr"]), f(v["bilabial-closure-pred"]),
+            f(v["bilabial-closure-ref"]), f(v["vowel-opening-pred"]), f(v["vowel-opening-ref"]),
+            f(v["pause-closure-pred"]), f(v["pause-closure-ref"]) }' \
     "$d/lips.txt" >> "$out/results.tsv"
 }
 
-printf 'system\tmae_true\tmae_fit\tlip_vertex_mm\topening_corr\tbilabial_closed\tbilabial_closed_truth\tpause_closed\tpause_closed_truth\n' \
+printf 'system\tmae_true\tmae_fit\tlip_vertex_mm\topening_corr\tbilabial_closed\tbilabial_closed_truth\tvowel_open\tvowel_open_truth\tpause_closed\tpause_closed_truth\n' \
   > "$out/results.tsv"
 systems=()
+# The fitted labels (the regressors' targets) scored as a prediction of the
+# 32 speech shapes: what the regressors could at best learn from.
+d="$out/fitted_labels"; mkdir -p "$d"
+bsc-map-names --from-names="$n51" --to-names="$s32" scp:"$labels/bsc_fit.scp" ark:"$d/pred.ark" \
+  2> "$d/log.map" || err "could not read $labels/bsc_fit.scp (see $d/log.map)"
+score fitted_labels ark:"$d/pred.ark" "$s32"
 if [ -n "$train_labels" ]; then
   # The constant baseline: every frame the mean of the training labels.
   d="$out/mean"; mkdir -p "$d"
@@ -94,14 +111,42 @@ for r in "$@"; do
   systems+=("$name")
 done
 
+# Per test subject: the fitted labels' error against the truth (32 speech
+# shapes) and the head pose error of the fit.
+utt2spk="$data/utt2spk"
+if [ -s "$utt2spk" ]; then
+  awk 'NR == FNR { s[$1] = $2; next } ($1 in s) { sum[s[$1]] += $2; n[s[$1]]++ }
+       END { for (k in sum) printf "%s\t%.4f\t%d\n", k, sum[k] / n[k], n[k] }' \
+    "$utt2spk" "$out/fitted_labels/mae_utt.txt" | sort > "$out/subjects.tsv.tmp"
+  printf 'subject\tlabel_mae\tutterances\trot_err_deg\ttrans_err_mm\n' > "$out/subjects.tsv"
+  while IFS=$'\t' read -r spk m n; do
+      fe="$labels/subjects/$spk/fit_eval.txt"
+      rot="$(awk '$1 == "rotation-deg" { print $2 }' "$fe" 2> /dev/null)"
+      tr="$(awk '$1 == "translation-mm" { print $2 }' "$fe" 2> /dev/null)"
+      printf '%s\t%s\t%s\t%s\t%s\n' "$spk" "$m" "$n" "${rot:-nan}" "${tr:-nan}"
+  done < "$out/subjects.tsv.tmp" >> "$out/subjects.tsv"
+  rm -f "$out/subjects.tsv.tmp"
+fi
+
 {
-  echo "| system | MAE vs truth | MAE vs fitted labels | lip vertex error (mm) | mouth-opening corr. | closed at p/b/m | closed in pauses |"
-  echo "|---|---|---|---|---|---|---|"
-  awk -F'\t' 'NR > 1 { printf "| %s | %s | %s | %s | %s | %s (truth %s) | %s (truth %s) |\n", $1, $2, $3, $4, $5, $6, $7, $8, $9 }' \
+  echo "| system | MAE vs truth | MAE vs fitted labels | lip vertex error (mm) | mouth-opening corr. | closed at p/b/m | open at vowels | closed in pauses |"
+  echo "|---|---|---|---|---|---|---|---|"
+  awk -F'\t' 'function c(x) { return x == "nan" ? "-" : x }
+    NR > 1 { printf "| %s | %s | %s | %s | %s | %s (truth %s) | %s (truth %s) | %s (truth %s) |\n",
+             $1, $2, $3, c($4), c($5), c($6), c($7), c($8), c($9), c($10), c($11) }' \
     "$out/results.tsv"
   echo
   echo "MAE over the 32 speech shapes, against the ground truth of $(wc -l < "$data/feats.scp") test utterances;"
-  echo "'+pp' is after bsc-postprocess (median, bias removal, scale 1.5, pucker/funnel 2.5)."
+  echo "'+pp' is after bsc-postprocess ($(grep -v '^#' "$postprocess_config" | tr '\n' ' '));"
+  echo "'fitted_labels' are the training targets of the test subjects (fitted from their RGB-D) scored as a prediction."
+  echo "Closed: opening below 2 mm at the middle half of p/b/m and in pauses of at least $min_pause s;"
+  echo "open: at least $open_mm mm at the middle half of vowels."
+  if [ -s "$out/subjects.tsv" ]; then
+    echo
+    echo "| test subject | fitted-label MAE | utterances | head rotation error (deg) | translation error (mm) |"
+    echo "|---|---|---|---|---|"
+    awk -F'\t' 'NR > 1 { printf "| %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5 }' "$out/subjects.tsv"
+  fi
   if [ "${#systems[@]}" -ge 2 ]; then
     a="${systems[0]}"; b="${systems[1]}"
     for m in mae_utt lve_utt; do
