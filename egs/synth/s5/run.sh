@@ -43,6 +43,7 @@ cmd=""
 smbr=false
 am_targets=sat
 augment=true
+pad_silence=true
 seed=1
 usage="Usage: ./run.sh [options]   (from egs/synth/s5, after make at the top)
 Options:
@@ -59,6 +60,8 @@ Options:
   --augment BOOL            train the networks on clean and degraded speech (one
                             noisy, reverberant, telephone-band or quieter copy of
                             every training utterance; default $augment)
+  --pad-silence BOOL        0.2 to 0.8 s of silence before and after every
+                            synthetic utterance, as recordings have (default $pad_silence)
   --smbr BOOL               run stage 4, sMBR training (default $smbr; needs
                             --am-targets mono)
   --seed N                  seed of the corpora (default $seed)
@@ -115,6 +118,7 @@ if run_stage 0; then
   step 0 "AM corpus of $am_spk voices x $am_utts sentences" corpus/log
   local/make_corpus.sh --seed "$seed" --nj "$nj" --cmd "$cmd" --num-speakers "$am_spk" \
     --utts-per-speaker "$am_utts" corpus data
+  if $pad_silence; then local/pad_silence.sh --seed "$seed" data/train data/dev data/test; fi
   local/prepare_dict.sh data/{train,dev,test}/text data/local/dict
   utils/prepare_lang.sh data/local/dict '<unk>' data/local/lang_tmp data/lang
   if $augment; then
@@ -190,6 +194,7 @@ if run_stage 5; then
   local/make_corpus.sh --seed "$seed" --nj "$nj" --cmd "$cmd" --num-speakers "$av_spk" \
     --utts-per-speaker "$av_utts" --first-speaker "$am_spk" --first-sentence $(( am_spk * am_utts )) \
     corpus_av data/av
+  if $pad_silence; then local/pad_silence.sh --seed $(( seed + 100 )) data/av/train data/av/dev data/av/test; fi
   mkdir -p exp/make_feats feats
   for s in train dev test; do
     [ -d "data/av/$s" ] || err "the AV corpus has no $s subjects (use more --size)"
@@ -272,10 +277,25 @@ if run_stage 9; then
   done
   # No truth for real speech: closed lips in the pauses and open lips in the
   # speech that the clips' energy VAD finds, raw, post-processed, and with
-  # the rest gate.
-  local/score_real.sh --face "$generic" exp/regress_am exp/animate/real.tsv exp/animate/*/ \
+  # the rest gate; on the animated clips and (quick and large) on every
+  # LibriVox clip and the longest Asterisk prompts, which have the pauses
+  # between sentences that short clips lack (curves only, no video).
+  score_dirs=(exp/animate/*/)
+  if [ "$size" != tiny ]; then
+    for f in /usr/share/pocketsphinx/test/data/librivox/*.wav \
+             /usr/share/asterisk/sounds/en_US_f_Allison/{demo-instruct,demo-congrats,priv-callee-options,basic-pbx-ivr-main,demo-echotest,vm-options}.wav; do
+      [ -f "$f" ] || continue
+      u="$(basename "$f" .wav)"
+      [ -d "exp/animate/$u" ] && continue
+      local/animate.sh --render false --face "$generic" exp/regress_am "$f" "exp/animate_score/$u" 2> /dev/null ||
+        err "animating $f failed (see exp/animate_score/$u/log)"
+      score_dirs+=("exp/animate_score/$u/")
+    done
+  fi
+  local/score_real.sh --face "$generic" exp/regress_am exp/animate/real.tsv "${score_dirs[@]}" \
     > exp/animate/real.md 2> exp/animate/score_real.log || err "scoring the real clips failed (see exp/animate/score_real.log)"
-  cat exp/animate/real.md >&2
+  echo "run.sh: real speech, closed lips in pauses and open lips in speech (pauses from the energy VAD): exp/animate/real.md" >&2
+  grep '^| all ' exp/animate/real.md >&2
 fi
 
 echo "run.sh: done in $(( $(date +%s) - start_time )) s." >&2
