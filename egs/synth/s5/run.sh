@@ -61,7 +61,9 @@ Options:
                             noisy, reverberant, telephone-band or quieter copy of
                             every training utterance; default $augment)
   --pad-silence BOOL        0.2 to 0.8 s of silence before and after every
-                            synthetic utterance, as recordings have (default $pad_silence)
+                            utterance of the AV corpus, as recordings have (default
+                            $pad_silence); the AM corpus stays as the engines speak
+                            it (flat-start GMMs lose paths in long padded silence)
   --smbr BOOL               run stage 4, sMBR training (default $smbr; needs
                             --am-targets mono)
   --seed N                  seed of the corpora (default $seed)
@@ -118,7 +120,6 @@ if run_stage 0; then
   step 0 "AM corpus of $am_spk voices x $am_utts sentences" corpus/log
   local/make_corpus.sh --seed "$seed" --nj "$nj" --cmd "$cmd" --num-speakers "$am_spk" \
     --utts-per-speaker "$am_utts" corpus data
-  if $pad_silence; then local/pad_silence.sh --seed "$seed" data/train data/dev data/test; fi
   local/prepare_dict.sh data/{train,dev,test}/text data/local/dict
   utils/prepare_lang.sh data/local/dict '<unk>' data/local/lang_tmp data/lang
   if $augment; then
