@@ -12,7 +12,7 @@
 # library dependencies (the library graph, written down only there) and the
 # shared rules in src/rules.mk do the rest.
 
-.PHONY: all test unittest goldentest bench deps clean check-warnings demo
+.PHONY: all programs test unittest goldentest bench deps clean demo
 .DEFAULT_GOAL := all
 
 include src/rules.mk
@@ -32,8 +32,11 @@ goldentest: all
 bench: all
 	@bash tests/bench/run_bench.sh
 
+# The programs only (no unit tests), on every core.
+programs: $(ALL_LIBS) $(ALL_BINS)
+
 demo: deps
-	$(MAKE) all
+	$(MAKE) -j$$(nproc) programs
 	bash models/make-generic-model.sh
 	cd egs/synth/s5 && ./run.sh --size $(or $(SIZE),quick)
 

@@ -48,7 +48,9 @@ err() { echo "animate.sh: $*" >&2; exit 1; }
 for f in "$dir/final.nnet" "$dir/target_names.txt" "$fbank_config" "$postprocess_config"; do
   [ -s "$f" ] || err "$f is missing or empty"
 done
-[ -f "$audio" ] || err "audio file $audio not found"
+[ -d "$audio" ] && err "$audio is a directory; give an audio file"
+[ -e "$audio" ] || err "audio file $audio not found"
+[ -r "$audio" ] || err "audio file $audio cannot be read"
 command -v sox > /dev/null || err "sox not found (Debian package sox)"
 for b in compute-lmfb nnet-forward bsc-postprocess bsc-export bsc-map-names; do
   command -v "$b" > /dev/null || err "$b not on PATH (build lipkit with make, then . ./path.sh)"

@@ -18,6 +18,8 @@ set -euo pipefail
 face=""
 train_labels=""
 postprocess_config=""
+paper_config=""
+rest_gate=true
 open_mm=3
 min_pause=0.15
 usage="Usage: local/evaluate.sh [options] <av-data-dir> <av-labels-dir> <out-dir> <regressor-dir>...
@@ -29,7 +31,12 @@ errors) and <out-dir>/results.md and results.tsv (one row per system).
 Options:
   --face MODEL            face model for the lip metrics (default models/generic/generic.mdl)
   --train-labels RSPEC    training labels for the constant baseline (their mean; 51 columns)
-  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
+  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf):
+                          the '+pp' rows
+  --paper-config F        the paper's settings (scale 1.5, pucker and funnel 2.5;
+                          default conf/bsc_postprocess_paper.conf): the '+pp_paper' rows
+  --rest-gate BOOL        also score '+pp+gate': the face at rest in the pauses of the
+                          test audio's energy VAD (default $rest_gate)
   --open-mm MM            lips apart: an opening of at least this (default $open_mm)
   --min-pause S           pauses scored: at least this long, seconds (default $min_pause)
 e.g.: local/evaluate.sh --train-labels scp:exp/av/train/bsc_fit.scp data/av/test_fb60 exp/av/test exp/eval exp/regress_am exp/regress_rand"
@@ -42,12 +49,18 @@ root="$(cd "$here/../../../.." && pwd)"
 err() { echo "evaluate.sh: $*" >&2; exit 1; }
 [ -n "$face" ] || face="$root/models/generic/generic.mdl"
 [ -n "$postprocess_config" ] || postprocess_config="$root/conf/bsc_postprocess.conf"
+[ -n "$paper_config" ] || paper_config="$root/conf/bsc_postprocess_paper.conf"
 n51="$root/conf/bsc_names_51.txt"
 s32="$root/conf/bsc_names_speech32.txt"
 for f in "$data/feats.scp" "$data/phones.ctm" "$labels/bsc_true.scp" "$labels/bsc_fit.scp" "$face"; do
   [ -s "$f" ] || err "$f is missing or empty"
 done
 mkdir -p "$out/log"
+if $rest_gate; then
+  [ -s "$data/wav.scp" ] || err "$data/wav.scp is missing (needed for --rest-gate true)"
+  compute-mfcc --frame-rate=60 --dither=0 scp:"$data/wav.scp" ark:- 2> "$out/log/vad.log" |
+    compute-vad ark:- ark:"$out/vad.ark" 2>> "$out/log/vad.log" || err "voice activity detection failed (see $out/log/vad.log)"
+fi
 
 # Scores one prediction archive ($2, names $3) as system $1 into $out/$1.
 score() {
@@ -103,11 +116,17 @@ for r in "$@"; do
   echo "evaluate.sh: $name on $(wc -l < "$data/feats.scp") test utterances; logs in $d" >&2
   nnet-forward "$r/final.nnet" scp:"$data/feats.scp" ark:"$d/raw.ark" 2> "$d/log.forward" ||
     err "nnet-forward failed (see $d/log.forward)"
-  bsc-postprocess --config="$postprocess_config" --names="$r/target_names.txt" ark:"$d/raw.ark" \
-    ark:"$d/pp.ark" 2> "$d/log.postprocess" || err "bsc-postprocess failed (see $d/log.postprocess)"
   score "$name" ark:"$d/raw.ark" "$r/target_names.txt"
-  mkdir -p "$out/$name+pp"
-  score "$name+pp" ark:"$d/pp.ark" "$r/target_names.txt"
+  variants=("pp_paper $paper_config" "pp $postprocess_config")
+  $rest_gate && variants+=("pp+gate $postprocess_config --vad-rspecifier=ark:$out/vad.ark")
+  for v in "${variants[@]}"; do
+    read -r tag conf gate <<< "$v"
+    # shellcheck disable=SC2086
+    bsc-postprocess --config="$conf" $gate --names="$r/target_names.txt" ark:"$d/raw.ark" \
+      ark:"$d/$tag.ark" 2> "$d/log.$tag" || err "bsc-postprocess failed (see $d/log.$tag)"
+    mkdir -p "$out/$name+$tag"
+    score "$name+$tag" ark:"$d/$tag.ark" "$r/target_names.txt"
+  done
   systems+=("$name")
 done
 
@@ -138,6 +157,8 @@ fi
   echo
   echo "MAE over the 32 speech shapes, against the ground truth of $(wc -l < "$data/feats.scp") test utterances;"
   echo "'+pp' is after bsc-postprocess ($(grep -v '^#' "$postprocess_config" | tr '\n' ' '));"
+  echo "'+pp_paper' with the paper's settings ($(grep -v '^#' "$paper_config" | tr '\n' ' '));"
+  if $rest_gate; then echo "'+pp+gate' is '+pp' with the face at rest in the pauses of the test audio's energy VAD (compute-vad)."; fi
   echo "'fitted_labels' are the training targets of the test subjects (fitted from their RGB-D) scored as a prediction."
   echo "Closed: opening below 2 mm at the middle half of p/b/m and in pauses of at least $min_pause s;"
   echo "open: at least $open_mm mm at the middle half of vowels."
