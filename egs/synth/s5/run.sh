@@ -31,7 +31,9 @@
 #      (local/make_av_corpus.sh): fitted labels for training
 #   7  regressors: the AM cut at its bottleneck plus a linear head trained
 #      with MAE (nnet-regress), and the same network from a random start
-#   8  evaluation on the test subjects (local/evaluate.sh): exp/eval/results.md
+#   8  post-processing scales chosen on the dev subjects
+#      (local/tune_postprocess.sh), evaluation on the test subjects
+#      (local/evaluate.sh): exp/eval/results.md
 #   9  animation of real human speech no model saw (local/animate.sh):
 #      LibriVox clips (pocketsphinx-testdata) and Asterisk prompts
 set -euo pipefail
@@ -245,8 +247,13 @@ if run_stage 7; then
 fi
 
 if run_stage 8; then
-  step 8 "evaluation on the test subjects" exp/eval
+  step 8 "post-processing tuned on the dev subjects, then evaluation on the test subjects" exp/eval
+  # The scales of bsc-postprocess are chosen for this face model on held-out
+  # dev subjects (never the test ones); animate.sh then uses them too.
+  local/tune_postprocess.sh --face "$generic" exp/regress_am data/av/dev exp/av/dev exp/tune_pp
+  cp exp/tune_pp/best.conf exp/regress_am/postprocess.conf
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
+    --postprocess-config exp/tune_pp/best.conf \
     data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand
   # Curves and a side-by-side video of one test utterance: prediction | truth.
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"

@@ -30,7 +30,8 @@ Options:
   --utt ID                utterance id (default: the audio file's name without extension)
   --render BOOL           make the .mp4 (default $render)
   --width W --height H    size of each rendered view (default ${width}x${height})
-  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
+  --postprocess-config F  bsc-postprocess options (default: <regressor-dir>/postprocess.conf
+                          if there is one, as run.sh tunes it, else conf/bsc_postprocess.conf)
   --fbank-config F        compute-lmfb options (default: <regressor-dir>/fbank.conf)
   --rest-gate BOOL        bring the face to rest in pauses of the voice activity
                           (bsc-postprocess --vad-rspecifier; default $rest_gate)
@@ -43,7 +44,10 @@ export LC_ALL=C
 root="$(cd "$here/../../../.." && pwd)"
 err() { echo "animate.sh: $*" >&2; exit 1; }
 [ -n "$face" ] || face="$root/models/generic/generic.mdl"
-[ -n "$postprocess_config" ] || postprocess_config="$root/conf/bsc_postprocess.conf"
+if [ -z "$postprocess_config" ]; then
+  postprocess_config="$root/conf/bsc_postprocess.conf"
+  [ -s "$dir/postprocess.conf" ] && postprocess_config="$dir/postprocess.conf"
+fi
 [ -n "$fbank_config" ] || fbank_config="$dir/fbank.conf"
 for f in "$dir/final.nnet" "$dir/target_names.txt" "$fbank_config" "$postprocess_config"; do
   [ -s "$f" ] || err "$f is missing or empty"

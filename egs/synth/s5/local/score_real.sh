@@ -19,7 +19,8 @@ Writes <out-tsv> (one row per clip and system, and the pooled rows 'all')
 and prints it as a table.
 Options:
   --face MODEL            face model (default models/generic/generic.mdl)
-  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf)
+  --postprocess-config F  bsc-postprocess options (default <regressor-dir>/postprocess.conf
+                          or conf/bsc_postprocess.conf)
   --min-pause S           pauses scored: at least this long (default $min_pause)
   --open-mm MM            lips apart: an opening of at least this (default $open_mm)
 e.g.: local/score_real.sh exp/regress_am exp/animate/real.tsv exp/animate/*/"
@@ -31,7 +32,10 @@ export LC_ALL=C
 root="$(cd "$here/../../../.." && pwd)"
 err() { echo "score_real.sh: $*" >&2; exit 1; }
 [ -n "$face" ] || face="$root/models/generic/generic.mdl"
-[ -n "$postprocess_config" ] || postprocess_config="$root/conf/bsc_postprocess.conf"
+if [ -z "$postprocess_config" ]; then
+  postprocess_config="$root/conf/bsc_postprocess.conf"
+  [ -s "$reg/postprocess.conf" ] && postprocess_config="$reg/postprocess.conf"
+fi
 names="$reg/target_names.txt"
 [ -s "$names" ] || err "$names is missing"
 tmp="$(mktemp -d)"
