@@ -747,119 +747,64 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
 
 namespace {
 
-std::string MaeCurveLine(int32 iter, double lr, const MaeEpochResult *tr,
-                         const MaeEpochResult *cv, const char *status) {
-  std::ostringstream os;
-  os.precision(6);
-  os << iter << '\t' << lr << '\t';
-  if (tr) os << tr->stats.Mae();
-  else os << '-';
-  os << '\t';
-  if (cv) os << cv->stats.Mae();
-  else os << '-';
-  os << '\t' << status << '\t';
-  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
-  else os << '-';
-  return os.str();
+EpochStats MaeEpochStats(const MaeEpochResult &r) {
+  EpochStats s;
+  s.loss = s.objective = r.stats.Mae();
+  s.frames = r.stats.num_frames;
+  s.seconds = r.seconds;
+  return s;
 }
 
 }  // namespace
+
+EpochStats MaeEpochObjective::Train(int32 iter, double learn_rate,
+                                    int64 expected_frames,
+                                    Nnet<BaseFloat> *nnet) {
+  const MaeEpochResult tr =
+      RunMaeEpoch(train_, true, opts_, learn_rate, opts_.randomizer_seed + iter,
+                  expected_frames, begin_, nnet);
+  LK_LOG << "Epoch " << iter << ": training MAE " << tr.stats.Mae() << ", "
+         << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
+         << static_cast<int64>(tr.FramesPerSecond())
+         << " frames/s), learning rate " << learn_rate;
+  return MaeEpochStats(tr);
+}
+
+EpochStats MaeEpochObjective::HeldOut(int32 iter, Nnet<BaseFloat> *nnet) {
+  const MaeEpochResult cv =
+      RunMaeEpoch(heldout_, false, opts_, 0.0, 0, 0, begin_, nnet);
+  if (iter == 0)
+    LK_LOG << "Epoch 0 (initial model): held-out MAE " << cv.stats.Mae()
+           << " over " << cv.stats.num_frames << " frames";
+  return MaeEpochStats(cv);
+}
+
+void MaeEpochObjective::CheckResumed(const Nnet<BaseFloat> &saved,
+                                     const Nnet<BaseFloat> &built,
+                                     const std::string &dir) const {
+  if (saved.NumComponents() != built.NumComponents() ||
+      saved.InputDim() != built.InputDim() ||
+      saved.OutputDim() != built.OutputDim() ||
+      FirstTrainable(saved) != FirstTrainable(built))
+    LK_ERR << "Cannot resume from " << dir << ": its model ("
+           << saved.NumComponents() << " components, " << saved.InputDim()
+           << " -> " << saved.OutputDim() << ") is not the one this run builds ("
+           << built.NumComponents() << " components, " << built.InputDim()
+           << " -> " << built.OutputDim() << "); use a new --checkpoint-dir";
+}
 
 void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
                     const MaeTrainOptions &opts, const NewbobOptions &newbob,
                     const std::string &dir, int32 begin,
                     Nnet<BaseFloat> *nnet, int64 train_frames) {
   opts.Validate();
-  newbob.Validate();
-  const bool have_cv = static_cast<bool>(heldout);
-  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
-  NewbobState st;
-  bool resumed = false;
-  if (!dir.empty()) {
-    MakeDirectories(dir);
-    if (FileExists(state_file)) {
-      st.Read(state_file);
-      Nnet<BaseFloat> saved;
-      saved.Read(dir + "/" + st.best_model);
-      if (saved.NumComponents() != nnet->NumComponents() ||
-          saved.InputDim() != nnet->InputDim() ||
-          saved.OutputDim() != nnet->OutputDim() ||
-          FirstTrainable(saved) != FirstTrainable(*nnet))
-        LK_ERR << "Cannot resume from " << dir << ": its model "
-               << st.best_model << " (" << saved.NumComponents()
-               << " components, " << saved.InputDim() << " -> "
-               << saved.OutputDim() << ") is not the one this run builds ("
-               << nnet->NumComponents() << " components, "
-               << nnet->InputDim() << " -> " << nnet->OutputDim()
-               << "); use a new --checkpoint-dir";
-      *nnet = saved;
-      resumed = true;
-      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
-             << st.best_model << ", learning rate " << st.learn_rate;
-    }
-  }
-  if (!resumed) {
-    st.learn_rate = opts.learn_rate;
-    MaeEpochResult cv0;
-    if (have_cv) {
-      cv0 = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, nnet);
-      st.loss = cv0.stats.Mae();
-      LK_LOG << "Epoch 0 (initial model): held-out MAE " << st.loss
-             << " over " << cv0.stats.num_frames << " frames";
-    }
-    if (!dir.empty()) {
-      st.best_model = "nnet.init";
-      nnet->Write(dir + "/" + st.best_model, true);
-      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-mae\theldout-mae\t"
-                              "status\tframes/s\n";
-      AppendLine(curve, MaeCurveLine(0, st.learn_rate, nullptr,
-                                     have_cv ? &cv0 : nullptr, "initial"));
-      st.Write(state_file);
-    }
-  }
-  if (st.train_frames == 0) st.train_frames = train_frames;
-  if (!have_cv && !st.done)
-    LK_LOG << "No held-out set: training " << newbob.max_iters
-           << " epochs at a constant learning rate";
-  while (!st.done && st.iter < newbob.max_iters) {
-    const int32 iter = st.iter + 1;
-    Nnet<BaseFloat> trained(*nnet);
-    MaeEpochResult tr =
-        RunMaeEpoch(train, true, opts, st.learn_rate,
-                    opts.randomizer_seed + iter, st.train_frames, begin,
-                    &trained);
-    st.train_frames = tr.stats.num_frames;
-    LK_LOG << "Epoch " << iter << ": training MAE " << tr.stats.Mae() << ", "
-           << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
-           << static_cast<int64>(tr.FramesPerSecond())
-           << " frames/s), learning rate " << st.learn_rate;
-    const char *status = "trained";
-    MaeEpochResult cv;
-    const double lr_used = st.learn_rate;
-    if (!have_cv) {
-      CheckNoHeldoutEpoch(iter, "MAE", tr.stats.Mae(), st.learn_rate);
-      *nnet = std::move(trained);
-      st.iter = iter;
-      st.best_model = "nnet.iter" + std::to_string(iter);
-    } else {
-      cv = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, &trained);
-      const bool accept =
-          NewbobJudgeEpoch(newbob, iter, "MAE", cv.stats.Mae(), "", &st);
-      status = accept ? "accepted" : "rejected";
-      if (accept) *nnet = std::move(trained);
-    }
-    if (!dir.empty()) {
-      if (std::string(status) != "rejected")
-        nnet->Write(dir + "/" + st.best_model, true);
-      AppendLine(curve, MaeCurveLine(iter, lr_used, &tr,
-                                     have_cv ? &cv : nullptr, status));
-      st.Write(state_file);
-    }
-  }
-  if (have_cv)
-    LK_LOG << "Training finished after " << st.iter
-           << " epochs; best held-out MAE " << st.loss << " ("
-           << st.best_model << ")";
+  MaeEpochObjective objective(train, heldout, opts, begin);
+  EpochDriverOptions driver;
+  driver.newbob = newbob;
+  driver.learn_rate = opts.learn_rate;
+  driver.dir = dir;
+  driver.train_frames = train_frames;
+  RunEpochs(driver, &objective, nnet);
 }
 
 }  // namespace lipkit

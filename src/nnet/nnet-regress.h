@@ -311,16 +311,38 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
                            uint32 seed, int64 expected_frames, int32 begin,
                            Nnet<BaseFloat> *nnet);
 
-/// Trains with Kaldi nnet1's newbob schedule on held-out MAE, with the
-/// semantics of TrainNewbob() (nnet-train.h): an epoch is kept only if the
-/// held-out MAE went down, halving starts once the relative improvement is
-/// below start_halving_impr and training ends when, while halving, it is
-/// below end_halving_impr, or after max_iters.  No held-out pass
-/// (`heldout` empty): max_iters epochs at a constant rate.  With a
-/// non-empty `dir`, models (nnet.init, nnet.iter<N>), the state and
-/// curve.tsv go there and a later run resumes from them.  *nnet holds the
-/// initial model and receives the best one.  `train_frames` (0 if unknown)
-/// gives the first epoch's progress lines an ETA.
+/// MAE regression as the epoch driver's objective (nnet-epoch-driver.h):
+/// components [begin, end) train on `train` (shuffled by randomizer_seed +
+/// epoch), `heldout` (may be empty) judges them.  A resumed model must have
+/// the shape and the trainable part of the one this run built.
+class MaeEpochObjective : public EpochObjective {
+ public:
+  MaeEpochObjective(const RegressPass &train, const RegressPass &heldout,
+                    const MaeTrainOptions &opts, int32 begin)
+      : train_(train), heldout_(heldout), opts_(opts), begin_(begin) {}
+  const char *Name() const override { return "MAE"; }
+  const char *CurveName() const override { return "mae"; }
+  bool HasHeldOut() const override { return static_cast<bool>(heldout_); }
+  EpochStats Train(int32 iter, double learn_rate, int64 expected_frames,
+                   Nnet<BaseFloat> *nnet) override;
+  EpochStats HeldOut(int32 iter, Nnet<BaseFloat> *nnet) override;
+  void CheckResumed(const Nnet<BaseFloat> &saved, const Nnet<BaseFloat> &built,
+                    const std::string &dir) const override;
+
+ private:
+  RegressPass train_, heldout_;
+  MaeTrainOptions opts_;
+  int32 begin_;
+};
+
+/// Trains with Kaldi nnet1's newbob schedule on held-out MAE (EpochDriver
+/// over MaeEpochObjective), as TrainNewbob() (nnet-train.h) does on
+/// cross-entropy.  No held-out pass (`heldout` empty): max_iters epochs at
+/// a constant rate.  With a non-empty `dir`, models (nnet.init,
+/// nnet.iter<N>), the state and curve.tsv go there and a later run resumes
+/// from them.  *nnet holds the initial model and receives the best one.
+/// `train_frames` (0 if unknown) gives the first epoch's progress lines an
+/// ETA.
 void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
                     const MaeTrainOptions &opts, const NewbobOptions &newbob,
                     const std::string &dir, int32 begin,

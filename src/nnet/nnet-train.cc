@@ -81,37 +81,6 @@ std::string NnetTrainOptions::ToString() const {
   return os.str();
 }
 
-void NewbobOptions::Register(OptionsItf *opts) {
-  opts->Register("max-iters", &max_iters, "Maximum number of epochs");
-  opts->Register("min-iters", &min_iters,
-                 "Epochs run (and accepted) before stopping is allowed");
-  opts->Register("keep-lr-iters", &keep_lr_iters,
-                 "Epochs at the initial learning rate before halving may start");
-  opts->Register("halving-factor", &halving_factor,
-                 "Learning-rate factor per epoch once halving has started");
-  opts->Register("start-halving-impr", &start_halving_impr,
-                 "Relative held-out improvement below which halving starts");
-  opts->Register("end-halving-impr", &end_halving_impr,
-                 "Relative held-out improvement below which training stops");
-}
-
-void NewbobOptions::Validate() const {
-  if (max_iters < 1) LK_ERR << "--max-iters must be >= 1";
-  if (min_iters < 0 || keep_lr_iters < 0)
-    LK_ERR << "--min-iters and --keep-lr-iters must be >= 0";
-  if (!(halving_factor > 0 && halving_factor <= 1))
-    LK_ERR << "--halving-factor must be in (0, 1], got " << halving_factor;
-}
-
-std::string NewbobOptions::ToString() const {
-  std::ostringstream os;
-  os << "--max-iters=" << max_iters << " --min-iters=" << min_iters
-     << " --keep-lr-iters=" << keep_lr_iters << " --halving-factor="
-     << halving_factor << " --start-halving-impr=" << start_halving_impr
-     << " --end-halving-impr=" << end_halving_impr;
-  return os.str();
-}
-
 // ------------------------------------------------------- TableFrameSource
 
 namespace {
@@ -339,57 +308,6 @@ EpochResult RunXentEpoch(FrameSource *source, bool train,
   return res;
 }
 
-// -------------------------------------------------------------- newbob
-
-void NewbobState::Write(const std::string &filename) const {
-  std::ostringstream os;
-  os.precision(17);
-  os << "iter " << iter << "\nlearn-rate " << learn_rate << "\nhalving "
-     << (halving ? 1 : 0) << "\nloss " << loss << "\nbest-model "
-     << best_model << "\ndone " << (done ? 1 : 0) << "\ntrain-frames "
-     << train_frames << "\n";
-  WriteFileAtomic(filename, os.str());
-}
-
-void NewbobState::Read(const std::string &filename) {
-  std::istringstream is(ReadWholeFile(filename));
-  std::string k;
-  int32 seen = 0;
-  while (is >> k) {
-    if (k == "iter") is >> iter;
-    else if (k == "learn-rate") is >> learn_rate;
-    else if (k == "halving") { int h; is >> h; halving = h != 0; }
-    else if (k == "loss") is >> loss;
-    else if (k == "best-model") is >> best_model;
-    else if (k == "done") { int d; is >> d; done = d != 0; }
-    else if (k == "train-frames") is >> train_frames;
-    else LK_ERR << "Training state " << filename << ": unknown field " << k;
-    if (!is) LK_ERR << "Training state " << filename << ": bad value for " << k;
-    seen++;
-  }
-  if (seen < 7 || best_model.empty())
-    LK_ERR << "Training state " << filename << " is incomplete";
-}
-
-namespace {
-
-std::string CurveLine(int32 iter, double lr, const EpochResult *tr,
-                      const EpochResult *cv, const char *status) {
-  std::ostringstream os;
-  os << iter << '\t' << lr << '\t';
-  if (tr) os << tr->stats.AvgLoss() << '\t' << 100 * tr->stats.Accuracy();
-  else os << "-\t-";
-  os << '\t';
-  if (cv) os << cv->stats.AvgLoss() << '\t' << 100 * cv->stats.Accuracy();
-  else os << "-\t-";
-  os << '\t' << status << '\t';
-  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
-  else os << '-';
-  return os.str();
-}
-
-}  // namespace
-
 int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
                               const std::string &targets_rspecifier,
                               bool posterior_targets) {
@@ -419,120 +337,65 @@ int64 CountScriptTargetFrames(const std::string &feats_rspecifier,
   return frames;
 }
 
-void TrainNewbob(
-    const std::function<std::unique_ptr<FrameSource>()> &make_train,
-    const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
-    const NnetTrainOptions &opts, const NewbobOptions &newbob,
-    const std::string &dir, Nnet<BaseFloat> *nnet, int64 train_frames) {
-  opts.Validate();
-  newbob.Validate();
-  const bool have_cv = static_cast<bool>(make_heldout);
-  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
-  NewbobState st;
-  bool resumed = false;
-  if (!dir.empty()) {
-    MakeDirectories(dir);
-    if (FileExists(state_file)) {
-      st.Read(state_file);
-      nnet->Read(dir + "/" + st.best_model);
-      resumed = true;
-      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
-             << st.best_model << ", learning rate " << st.learn_rate;
-    }
-  }
-  if (!resumed) {
-    st.learn_rate = opts.learn_rate;
-    EpochResult cv0;
-    if (have_cv) {
-      std::unique_ptr<FrameSource> cv = make_heldout();
-      cv0 = RunXentEpoch(cv.get(), false, opts, 0.0, 0, 0, nnet);
-      st.loss = cv0.stats.AvgLoss();
-      LK_LOG << "Epoch 0 (initial model): held-out loss " << st.loss
-             << ", frame accuracy " << 100 * cv0.stats.Accuracy() << "% over "
-             << cv0.stats.num_frames << " frames";
-    }
-    if (!dir.empty()) {
-      st.best_model = "nnet.init";
-      nnet->Write(dir + "/" + st.best_model, true);
-      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-loss\ttrain-acc%\t"
-                              "heldout-loss\theldout-acc%\tstatus\tframes/s\n";
-      AppendLine(curve, CurveLine(0, st.learn_rate, nullptr,
-                                  have_cv ? &cv0 : nullptr, "initial"));
-      st.Write(state_file);
-    }
-  }
-  if (st.train_frames == 0) st.train_frames = train_frames;
-  if (!have_cv && !st.done)
-    LK_LOG << "No held-out set: training " << newbob.max_iters
-           << " epochs at a constant learning rate";
-  while (!st.done && st.iter < newbob.max_iters) {
-    const int32 iter = st.iter + 1;
-    Nnet<BaseFloat> trained(*nnet);
-    std::unique_ptr<FrameSource> tr_src = make_train();
-    EpochResult tr = RunXentEpoch(tr_src.get(), true, opts, st.learn_rate,
-                                  opts.randomizer_seed + iter, st.train_frames,
-                                  &trained);
-    st.train_frames = tr.stats.num_frames;
-    LK_LOG << "Epoch " << iter << ": training loss " << tr.stats.AvgLoss()
-           << ", frame accuracy " << 100 * tr.stats.Accuracy() << "%, "
-           << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
-           << static_cast<int64>(tr.FramesPerSecond())
-           << " frames/s), learning rate " << st.learn_rate;
-    const char *status = "trained";
-    EpochResult cv;
-    const double lr_used = st.learn_rate;
-    if (!have_cv) {
-      CheckNoHeldoutEpoch(iter, "loss", tr.stats.AvgLoss(), st.learn_rate);
-      *nnet = std::move(trained);
-      st.iter = iter;
-      st.best_model = "nnet.iter" + std::to_string(iter);
-    } else {
-      std::unique_ptr<FrameSource> cv_src = make_heldout();
-      cv = RunXentEpoch(cv_src.get(), false, opts, 0.0, 0, 0, &trained);
-      std::ostringstream details;
-      details << ", frame accuracy " << 100 * cv.stats.Accuracy() << "%";
-      const bool accept = NewbobJudgeEpoch(newbob, iter, "loss",
-                                           cv.stats.AvgLoss(), details.str(), &st);
-      status = accept ? "accepted" : "rejected";
-      if (accept) *nnet = std::move(trained);
-    }
-    if (!dir.empty()) {
-      if (std::string(status) != "rejected")
-        nnet->Write(dir + "/" + st.best_model, true);
-      AppendLine(curve, CurveLine(iter, lr_used, &tr, have_cv ? &cv : nullptr,
-                                  status));
-      st.Write(state_file);
-    }
-  }
-  if (have_cv)
-    LK_LOG << "Training finished after " << st.iter
-           << " epochs; best held-out loss " << st.loss << " ("
-           << st.best_model << ")";
+// ----------------------------------------------------- XentEpochObjective
+
+namespace {
+
+EpochStats XentEpochStats(const EpochResult &r) {
+  EpochStats s;
+  s.loss = s.objective = r.stats.AvgLoss();
+  s.accuracy = 100 * r.stats.Accuracy();
+  s.frames = r.stats.num_frames;
+  s.seconds = r.seconds;
+  return s;
 }
 
-bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
-                      double loss_new, const std::string &details,
-                      NewbobState *st) {
-  const double loss_prev = st->loss;
-  // A diverged epoch (NaN or infinite held-out loss) is never accepted,
-  // whatever --min-iters or --keep-lr-iters say.
-  const bool finite = std::isfinite(loss_new);
-  if (!finite)
-    LK_WARN << "Epoch " << iter << " diverged: the held-out " << what << " is "
-            << loss_new << "; the epoch is rejected (try a lower --learn-rate)";
-  const bool accept = finite && (loss_new < loss_prev ||
-                                 iter <= newbob.keep_lr_iters ||
-                                 iter <= newbob.min_iters);
-  LK_LOG << "Epoch " << iter << ": held-out " << what << " " << loss_new
-         << details << ", " << (accept ? "accepted" : "rejected")
-         << " (previous " << what << " " << loss_prev << ")";
-  if (accept) {
-    st->loss = loss_new;
-    st->best_model = "nnet.iter" + std::to_string(iter);
-  }
-  st->iter = iter;
-  NewbobUpdate(newbob, iter, loss_prev, st);
-  return accept;
+}  // namespace
+
+EpochStats XentEpochObjective::Train(int32 iter, double learn_rate,
+                                     int64 expected_frames,
+                                     Nnet<BaseFloat> *nnet) {
+  std::unique_ptr<FrameSource> src = make_train_();
+  const EpochResult tr =
+      RunXentEpoch(src.get(), true, opts_, learn_rate,
+                   opts_.randomizer_seed + iter, expected_frames, nnet);
+  LK_LOG << "Epoch " << iter << ": training loss " << tr.stats.AvgLoss()
+         << ", frame accuracy " << 100 * tr.stats.Accuracy() << "%, "
+         << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
+         << static_cast<int64>(tr.FramesPerSecond())
+         << " frames/s), learning rate " << learn_rate;
+  return XentEpochStats(tr);
+}
+
+EpochStats XentEpochObjective::HeldOut(int32 iter, Nnet<BaseFloat> *nnet) {
+  std::unique_ptr<FrameSource> src = make_heldout_();
+  const EpochResult cv = RunXentEpoch(src.get(), false, opts_, 0.0, 0, 0, nnet);
+  if (iter == 0)
+    LK_LOG << "Epoch 0 (initial model): held-out loss " << cv.stats.AvgLoss()
+           << ", frame accuracy " << 100 * cv.stats.Accuracy() << "% over "
+           << cv.stats.num_frames << " frames";
+  return XentEpochStats(cv);
+}
+
+std::string XentEpochObjective::Details(const EpochStats &heldout) const {
+  std::ostringstream os;
+  os << ", frame accuracy " << heldout.accuracy << "%";
+  return os.str();
+}
+
+void TrainNewbob(const FrameSourceMaker &make_train,
+                 const FrameSourceMaker &make_heldout,
+                 const NnetTrainOptions &opts, const NewbobOptions &newbob,
+                 const std::string &dir, Nnet<BaseFloat> *nnet,
+                 int64 train_frames) {
+  opts.Validate();
+  XentEpochObjective objective(make_train, make_heldout, opts);
+  EpochDriverOptions driver;
+  driver.newbob = newbob;
+  driver.learn_rate = opts.learn_rate;
+  driver.dir = dir;
+  driver.train_frames = train_frames;
+  RunEpochs(driver, &objective, nnet);
 }
 
 void CheckPassFailures(int32 num_done, int32 num_failed, double max_fail_frac,
@@ -544,34 +407,6 @@ void CheckPassFailures(int32 num_done, int32 num_failed, double max_fail_frac,
   if (num_failed > max_fail_frac * (num_done + num_failed))
     LK_ERR << num_failed << " of " << num_done + num_failed << " " << pass
            << "utterances failed (--max-fail-frac=" << max_fail_frac << ")";
-}
-
-void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,
-                         double learn_rate) {
-  // Without a held-out set nothing can reject a diverged epoch, so it stops
-  // the run before a model with NaNs is written.
-  if (!std::isfinite(training_loss))
-    LK_ERR << "Epoch " << iter << " diverged: the training " << what
-           << " is " << training_loss << " at learning rate " << learn_rate
-           << "; nothing is written (try a lower --learn-rate)";
-}
-
-void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,
-                  NewbobState *st) {
-  if (iter <= newbob.keep_lr_iters) return;
-  // A zero previous loss (a perfect fit) counts as no improvement.
-  const double rel_impr =
-      loss_prev > 0 ? (loss_prev - st->loss) / loss_prev : 0.0;
-  if (st->halving && rel_impr < newbob.end_halving_impr) {
-    if (iter > newbob.min_iters) {
-      st->done = true;
-      LK_LOG << "Relative improvement " << rel_impr << " < "
-             << newbob.end_halving_impr << " while halving: finished";
-    }
-  } else {
-    if (rel_impr < newbob.start_halving_impr) st->halving = true;
-    if (st->halving) st->learn_rate *= newbob.halving_factor;
-  }
 }
 
 }  // namespace lipkit

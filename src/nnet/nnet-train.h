@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "nnet/nnet-epoch-driver.h"
 #include "nnet/nnet-loss.h"
 #include "nnet/nnet-nnet.h"
 #include "util/options-itf.h"
@@ -48,19 +49,6 @@ struct FrameSgdOptions {
 struct NnetTrainOptions : FrameSgdOptions {
   NnetTrainOptions() : FrameSgdOptions(0.008, 0.0, 5) {}
   double l2_penalty = 0.0;
-  void Register(OptionsItf *opts);
-  void Validate() const;
-  std::string ToString() const;
-};
-
-/// Kaldi nnet1's train_scheduler.sh, as options.
-struct NewbobOptions {
-  int32 max_iters = 20;
-  int32 min_iters = 0;
-  int32 keep_lr_iters = 0;
-  double halving_factor = 0.5;
-  double start_halving_impr = 0.01;
-  double end_halving_impr = 0.001;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
@@ -136,27 +124,30 @@ EpochResult RunXentEpoch(FrameSource *source, bool train,
                          uint32 seed, int64 expected_frames,
                          Nnet<BaseFloat> *nnet);
 
-/// Where training stands; written to <dir>/state after every epoch so that a
-/// killed run resumes from the last epoch.
-struct NewbobState {
-  int32 iter = 0;           ///< epochs finished
-  double learn_rate = 0.0;  ///< for the next epoch
-  bool halving = false;
-  double loss = 0.0;        ///< held-out loss of the accepted model
-  std::string best_model;   ///< file name (inside the dir) of that model
-  bool done = false;
-  int64 train_frames = 0;   ///< frames of one training pass (for ETA)
-  void Write(const std::string &filename) const;
-  void Read(const std::string &filename);
-};
+/// Makes the source of one pass (a new one per epoch).
+typedef std::function<std::unique_ptr<FrameSource>()> FrameSourceMaker;
 
-/// The newbob learning-rate step after epoch `iter` has been judged (st->loss
-/// holds the accepted held-out loss, `loss_prev` the one before the epoch):
-/// starts halving once the relative improvement drops below
-/// start_halving_impr, and sets st->done when, while halving, it drops below
-/// end_halving_impr (after min_iters).  Shared by every newbob trainer.
-void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,
-                  NewbobState *st);
+/// Cross-entropy as the epoch driver's objective (nnet-epoch-driver.h):
+/// training passes over make_train() shuffled by randomizer_seed + epoch,
+/// held-out passes over make_heldout() (may be empty: no held-out set).
+class XentEpochObjective : public EpochObjective {
+ public:
+  XentEpochObjective(const FrameSourceMaker &make_train,
+                     const FrameSourceMaker &make_heldout,
+                     const NnetTrainOptions &opts)
+      : make_train_(make_train), make_heldout_(make_heldout), opts_(opts) {}
+  const char *Name() const override { return "loss"; }
+  const char *CurveName() const override { return "loss"; }
+  bool HasHeldOut() const override { return static_cast<bool>(make_heldout_); }
+  EpochStats Train(int32 iter, double learn_rate, int64 expected_frames,
+                   Nnet<BaseFloat> *nnet) override;
+  EpochStats HeldOut(int32 iter, Nnet<BaseFloat> *nnet) override;
+  std::string Details(const EpochStats &heldout) const override;
+
+ private:
+  FrameSourceMaker make_train_, make_heldout_;
+  NnetTrainOptions opts_;
+};
 
 /// Trains with the newbob schedule: after each epoch the model is kept if
 /// the held-out loss went down (else the epoch is rejected and the previous
@@ -170,32 +161,17 @@ void NewbobUpdate(const NewbobOptions &newbob, int32 iter, double loss_prev,
 /// resumes them.  *nnet holds the initial model and receives the best one.
 /// `train_frames` (0: unknown) is the size of an epoch, for the total and
 /// the time left in the first epoch's progress lines (later epochs know it).
-void TrainNewbob(const std::function<std::unique_ptr<FrameSource>()> &make_train,
-                 const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
+void TrainNewbob(const FrameSourceMaker &make_train,
+                 const FrameSourceMaker &make_heldout,
                  const NnetTrainOptions &opts, const NewbobOptions &newbob,
                  const std::string &dir, Nnet<BaseFloat> *nnet,
                  int64 train_frames = 0);
-
-/// Newbob's verdict on epoch `iter` from its held-out `what` ("loss",
-/// "MAE"): accepted if finite and below the best so far (or within
-/// --keep-lr-iters / --min-iters); logs it (`details` follows the loss),
-/// records it in *st (best loss and model name, iteration) and applies the
-/// learning-rate schedule.  The caller keeps the trained model if accepted.
-bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
-                      double loss_new, const std::string &details,
-                      NewbobState *st);
 
 /// Throws if a pass used no utterance, or if more than max_fail_frac of
 /// its utterances failed; `what` ("training", "held-out" or "") names the
 /// pass in the message.
 void CheckPassFailures(int32 num_done, int32 num_failed, double max_fail_frac,
                        const std::string &what = "");
-
-/// For a run without a held-out set: throws if an epoch's training loss
-/// (`what`: "loss", "MAE") is not finite, as nothing else would stop the
-/// diverged model from being kept and written.
-void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,
-                         double learn_rate);
 
 /// Frames of the targets of the utterances of a feature script
 /// (`feats_rspecifier` "scp:..."), read from the targets table (int32

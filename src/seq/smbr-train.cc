@@ -272,21 +272,6 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
 
 namespace {
 
-std::string CurveLine(int32 iter, double lr, const SmbrEpochResult *tr,
-                      const SmbrEpochResult *cv) {
-  std::ostringstream os;
-  os << iter << '\t' << lr << '\t';
-  if (tr) os << 100 * tr->Accuracy() << '\t' << 100 * tr->xent.Accuracy();
-  else os << "-\t-";
-  os << '\t';
-  if (cv) os << 100 * cv->Accuracy() << '\t' << 100 * cv->xent.Accuracy();
-  else os << "-\t-";
-  os << '\t';
-  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
-  else os << '-';
-  return os.str();
-}
-
 void LogEpoch(const char *what, int32 iter, const SmbrEpochResult &r) {
   LK_LOG << "Epoch " << iter << " " << what << ": sMBR objective "
          << 100 * r.Accuracy() << "% (" << r.objective << " of "
@@ -298,77 +283,55 @@ void LogEpoch(const char *what, int32 iter, const SmbrEpochResult &r) {
          << "% in the graph)";
 }
 
+EpochStats SmbrEpochStats(const SmbrEpochResult &r) {
+  EpochStats s;
+  s.loss = -r.Accuracy();
+  s.objective = 100 * r.Accuracy();
+  s.accuracy = 100 * r.xent.Accuracy();
+  s.frames = r.xent.num_frames;
+  s.seconds = r.seconds;
+  return s;
+}
+
 }  // namespace
 
-void TrainSmbr(
-    const std::function<std::unique_ptr<FrameSource>()> &make_train,
-    const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
-    const SmbrTrainOptions &opts, const SmbrSetup &setup,
-    const std::string &dir, Nnet<BaseFloat> *nnet) {
+EpochStats SmbrEpochObjective::Train(int32 iter, double learn_rate,
+                                     int64 expected_frames,
+                                     Nnet<BaseFloat> *nnet) {
+  std::unique_ptr<FrameSource> src = make_train_();
+  const SmbrEpochResult tr = RunSmbrEpoch(src.get(), true, opts_, setup_,
+                                          learn_rate, expected_frames, nnet);
+  LogEpoch("training", iter, tr);
+  return SmbrEpochStats(tr);
+}
+
+EpochStats SmbrEpochObjective::HeldOut(int32 iter, Nnet<BaseFloat> *nnet) {
+  std::unique_ptr<FrameSource> src = make_heldout_();
+  const SmbrEpochResult cv =
+      RunSmbrEpoch(src.get(), false, opts_, setup_, 0.0, 0, nnet);
+  LogEpoch(iter == 0 ? "(initial model) held-out" : "held-out", iter, cv);
+  return SmbrEpochStats(cv);
+}
+
+std::string SmbrEpochObjective::DescribeLoss(double loss) const {
+  std::ostringstream os;
+  os << "sMBR objective " << -100 * loss << "%";
+  return os.str();
+}
+
+void TrainSmbr(const FrameSourceMaker &make_train,
+               const FrameSourceMaker &make_heldout,
+               const SmbrTrainOptions &opts, const SmbrSetup &setup,
+               const std::string &dir, Nnet<BaseFloat> *nnet) {
   opts.Validate();
-  const bool have_cv = static_cast<bool>(make_heldout);
-  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
-  // NewbobState's fields serve here too: loss is minus the held-out
-  // objective, best_model the last finished epoch's model.
-  NewbobState st;
-  st.train_frames = setup.train_frames;
-  bool resumed = false;
-  if (!dir.empty()) {
-    MakeDirectories(dir);
-    if (FileExists(state_file)) {
-      st.Read(state_file);
-      nnet->Read(dir + "/" + st.best_model);
-      resumed = true;
-      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
-             << st.best_model;
-    }
-  }
-  if (!resumed) {
-    st.learn_rate = opts.learn_rate;
-    SmbrEpochResult cv0;
-    if (have_cv) {
-      std::unique_ptr<FrameSource> cv = make_heldout();
-      cv0 = RunSmbrEpoch(cv.get(), false, opts, setup, 0.0, 0, nnet);
-      st.loss = -cv0.Accuracy();
-      LogEpoch("(initial model) held-out", 0, cv0);
-    }
-    if (!dir.empty()) {
-      st.best_model = "nnet.init";
-      nnet->Write(dir + "/" + st.best_model, true);
-      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-smbr%\ttrain-acc%\t"
-                              "heldout-smbr%\theldout-acc%\tframes/s\n";
-      AppendLine(curve, CurveLine(0, st.learn_rate, nullptr,
-                                  have_cv ? &cv0 : nullptr));
-      st.Write(state_file);
-    }
-  }
-  while (st.iter < opts.num_iters) {
-    const int32 iter = st.iter + 1;
-    std::unique_ptr<FrameSource> tr_src = make_train();
-    SmbrEpochResult tr = RunSmbrEpoch(tr_src.get(), true, opts, setup,
-                                      st.learn_rate, st.train_frames, nnet);
-    st.train_frames = tr.xent.num_frames;
-    LogEpoch("training", iter, tr);
-    SmbrEpochResult cv;
-    if (have_cv) {
-      std::unique_ptr<FrameSource> cv_src = make_heldout();
-      cv = RunSmbrEpoch(cv_src.get(), false, opts, setup, 0.0, 0, nnet);
-      LogEpoch("held-out", iter, cv);
-      st.loss = -cv.Accuracy();
-    }
-    st.iter = iter;
-    st.best_model = "nnet.iter" + std::to_string(iter);
-    if (!dir.empty()) {
-      nnet->Write(dir + "/" + st.best_model, true);
-      AppendLine(curve, CurveLine(iter, st.learn_rate, &tr,
-                                  have_cv ? &cv : nullptr));
-      st.Write(state_file);
-    }
-  }
-  LK_LOG << "Sequence training finished after " << st.iter << " epochs"
-         << (have_cv ? ", held-out sMBR objective " +
-                           std::to_string(-100 * st.loss) + "%"
-                     : std::string());
+  SmbrEpochObjective objective(make_train, make_heldout, opts, setup);
+  EpochDriverOptions driver;
+  driver.schedule = LearnRateSchedule::kConstant;
+  driver.newbob.max_iters = opts.num_iters;
+  driver.learn_rate = opts.learn_rate;
+  driver.dir = dir;
+  driver.train_frames = setup.train_frames;
+  RunEpochs(driver, &objective, nnet);
 }
 
 }  // namespace lipkit

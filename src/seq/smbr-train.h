@@ -115,14 +115,40 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
                              const SmbrSetup &setup, double learn_rate,
                              int64 expected_frames, Nnet<BaseFloat> *nnet);
 
+/// sMBR as the epoch driver's objective (nnet/nnet-epoch-driver.h): the
+/// loss it minimises is minus the expected state accuracy (in [0, 1]), the
+/// curve shows the accuracy and the frame accuracy in %.
+class SmbrEpochObjective : public EpochObjective {
+ public:
+  /// `setup` is not owned and must outlive the objective.
+  SmbrEpochObjective(const FrameSourceMaker &make_train,
+                     const FrameSourceMaker &make_heldout,
+                     const SmbrTrainOptions &opts, const SmbrSetup &setup)
+      : make_train_(make_train), make_heldout_(make_heldout), opts_(opts),
+        setup_(setup) {}
+  const char *Name() const override { return "sMBR objective"; }
+  const char *CurveName() const override { return "smbr%"; }
+  bool HasHeldOut() const override { return static_cast<bool>(make_heldout_); }
+  EpochStats Train(int32 iter, double learn_rate, int64 expected_frames,
+                   Nnet<BaseFloat> *nnet) override;
+  EpochStats HeldOut(int32 iter, Nnet<BaseFloat> *nnet) override;
+  std::string DescribeLoss(double loss) const override;
+
+ private:
+  FrameSourceMaker make_train_, make_heldout_;
+  SmbrTrainOptions opts_;
+  const SmbrSetup &setup_;
+};
+
 /// opts.num_iters epochs at a constant learning rate (Kaldi's sequence
 /// training does not halve), each followed by a held-out pass if
-/// `make_heldout` is set.  With a non-empty `dir`: nnet.init, nnet.iter<N>,
+/// `make_heldout` is set: EpochDriver with the constant schedule over
+/// SmbrEpochObjective.  With a non-empty `dir`: nnet.init, nnet.iter<N>,
 /// state and curve.tsv (one line per epoch) go there and a run resumes
 /// after the last finished epoch.  *nnet holds the initial model and
 /// receives the last one.
-void TrainSmbr(const std::function<std::unique_ptr<FrameSource>()> &make_train,
-               const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
+void TrainSmbr(const FrameSourceMaker &make_train,
+               const FrameSourceMaker &make_heldout,
                const SmbrTrainOptions &opts, const SmbrSetup &setup,
                const std::string &dir, Nnet<BaseFloat> *nnet);
 
