@@ -6,8 +6,10 @@
 # training data, and newbob learning-rate halving on the held-out loss.
 # With --nj 1 nnet-train-frame runs every epoch itself; with --nj N > 1 each
 # epoch trains N copies of the model on N parts of the training data as
-# $cmd jobs and averages them with nnet-average, and the halving is decided
-# on the held-out loss of the average.
+# $cmd jobs (nnet-train-frame --one-epoch) and averages them with
+# nnet-average, and nnet-train-frame --schedule-step judges the average on
+# the held-out loss: the schedule is the C++ one either way, this script only
+# launches the jobs.
 # Writes <exp-dir>/final.nnet, pdf_counts (Kaldi text vector of pdf counts
 # in the training alignments, for nnet-forward --prior), curve.tsv, curve.png,
 # final.mdl and tree (copied from <ali-dir>), ali.gz (the alignments at the
@@ -196,121 +198,64 @@ cv_feats="scp:$dir/data/cv/feats.scp"
 targets="ark:$dir/pdf.ark"
 common_opts="--momentum=$momentum --minibatch-size=$minibatch_size --randomizer-size=$randomizer_size --num-threads=$num_threads $train_opts"
 curve="$dir/curve.tsv"
-# nnet-compute-accuracy prints "frames N correct C accuracy A xent X".
-cv_stats() { awk '{ for (i = 1; i < NF; i++) { if ($i == "accuracy") a = $(i + 1); if ($i == "xent") x = $(i + 1) } }
-  END { if (a == "" || x == "") exit 1; print a, x }' "$1"; }
-curve_header="# epoch	train-loss	heldout-loss	heldout-acc%	learn-rate	train-acc%	status"
+tdir="$dir/train"
+# The schedule (newbob, resume, checkpoints, curve) is nnet-train-frame's.
+sched_opts=(--learn-rate="$learn_rate" --randomizer-seed="$randomizer_seed" --max-iters="$max_iters"
+  --min-iters="$min_iters" --keep-lr-iters="$keep_lr_iters" --start-halving-impr="$start_halving_impr"
+  --end-halving-impr="$end_halving_impr" --halving-factor="$halving_factor"
+  "--cv-feats=$cv_feats" "--cv-targets=$targets" --checkpoint-dir="$tdir")
+# A field of the state nnet-train-frame writes after every epoch.
+state() { awk -v k="$1" '$1 == k { print $2 }' "$tdir/state"; }
 
 # Stage 3: training.
 if [ "$stage" -le 3 ]; then
   if [ "$nj" -eq 1 ]; then
-    echo "$0: stage 3: nnet-train-frame, newbob schedule, up to $max_iters epochs (log: $dir/log/train.log; checkpoints: $dir/train; rerunning resumes)"
+    echo "$0: stage 3: nnet-train-frame, newbob schedule, up to $max_iters epochs (log: $dir/log/train.log; checkpoints: $tdir; rerunning resumes)"
     # shellcheck disable=SC2086
     $cmd "$dir/log/train.log" \
-      nnet-train-frame $common_opts --learn-rate="$learn_rate" \
-        --randomizer-seed="$randomizer_seed" --max-iters="$max_iters" --min-iters="$min_iters" \
-        --keep-lr-iters="$keep_lr_iters" --start-halving-impr="$start_halving_impr" \
-        --end-halving-impr="$end_halving_impr" --halving-factor="$halving_factor" \
-        "--cv-feats=$cv_feats" "--cv-targets=$targets" --checkpoint-dir="$dir/train" \
-        "$dir/nnet.init" "$tr_feats" "$targets" "$dir/final.nnet"
-    # nnet-train-frame's curve: epoch lr train-loss train-acc cv-loss cv-acc status fps.
-    { echo "$curve_header"
-      awk -F'\t' '!/^#/ { print $1 "\t" $3 "\t" $5 "\t" $6 "\t" $2 "\t" $4 "\t" $7 }' "$dir/train/curve.tsv"
-    } > "$curve"
+      nnet-train-frame $common_opts "${sched_opts[@]}" "$dir/nnet.init" "$tr_feats" "$targets" "$dir/final.nnet"
   else
-    echo "$0: stage 3: data-parallel training, $nj jobs per epoch averaged with nnet-average, up to $max_iters epochs (logs: $dir/log/train.<epoch>.JOB.log, $dir/log/average.<epoch>.log)"
+    echo "$0: stage 3: data-parallel training, $nj jobs per epoch averaged with nnet-average, up to $max_iters epochs (logs: $dir/log/train.<epoch>.JOB.log, average.<epoch>.log, schedule.<epoch>.log; rerunning resumes)"
     sdata="$dir/data/tr/split${nj}utt"
     [ -d "$sdata" ] || utils/split_data.sh "$dir/data/tr" "$nj"
-    tdir="$dir/train"
-    mkdir -p "$tdir"
-    state="$tdir/state"
-    if [ -f "$state" ]; then
-      # shellcheck disable=SC1090
-      . "$state"
-      echo "$0: resuming after epoch $iter from $tdir/$best, learning rate $lr"
-    else
-      nnet-compute-accuracy "$dir/nnet.init" "$cv_feats" "$targets" > "$tdir/cv.0" 2> "$dir/log/cv.0.log"
-      read -r acc0 loss <<< "$(cv_stats "$tdir/cv.0")"
-      iter=0; lr=$learn_rate; halving=0; done_training=0; best=nnet.init
-      cp "$dir/nnet.init" "$tdir/nnet.init"
-      { echo "$curve_header"; printf '0\t-\t%s\t%s\t%s\t-\tinitial\n' "$loss" "$acc0" "$lr"; } > "$curve"
-      printf 'iter=%s\nlr=%s\nhalving=%s\nloss=%s\nbest=%s\ndone_training=%s\n' \
-        "$iter" "$lr" "$halving" "$loss" "$best" "$done_training" > "$state"
-      echo "$0: epoch 0 (initial model): held-out loss $loss, frame accuracy $acc0%"
-    fi
-    while [ "$done_training" -eq 0 ] && [ "$iter" -lt "$max_iters" ]; do
-      it=$((iter + 1))
-      rm -f "$tdir"/nnet.iter"$it".*
+    # Each --schedule-step starts or resumes the schedule in $tdir, judges
+    # the epoch given (if any), writes the model kept to final.nnet and in
+    # the state what to train next; the jobs train it with --one-epoch.
+    step() {  # <epoch> [options]
+      local e=$1; shift
+      # shellcheck disable=SC2086
+      $cmd "$dir/log/schedule.$e.log" \
+        nnet-train-frame --schedule-step=true $common_opts "${sched_opts[@]}" "$@" \
+          "$dir/nnet.init" "$tr_feats" "$targets" "$dir/final.nnet"
+    }
+    step 0
+    while [ "$(state finished)" = 0 ]; do
+      it=$(($(state iter) + 1))
+      rm -f "$tdir"/nnet.iter"$it".* "$tdir"/report."$it".*
       # shellcheck disable=SC2086
       $cmd JOB=1:"$nj" "$dir/log/train.$it.JOB.log" \
-        nnet-train-frame $common_opts --learn-rate="$lr" --max-iters=1 \
-          --randomizer-seed=$((randomizer_seed + 1000 * it)) \
-          "$tdir/$best" "scp:$sdata/JOB/feats.scp" "$targets" "$tdir/nnet.iter$it.JOB"
-      models=()
-      for n in $(seq "$nj"); do models+=("$tdir/nnet.iter$it.$n"); done
+        nnet-train-frame --one-epoch=true $common_opts --learn-rate="$(state learn-rate)" \
+          --randomizer-seed=$((randomizer_seed + 1000 * it)) --epoch-report="$tdir/report.$it.JOB" \
+          "$tdir/$(state best-model)" "scp:$sdata/JOB/feats.scp" "$targets" "$tdir/nnet.iter$it.JOB"
+      models=(); reports=()
+      for n in $(seq "$nj"); do models+=("$tdir/nnet.iter$it.$n"); reports+=("$tdir/report.$it.$n"); done
       # The frames of each part weight its model.
-      weights=$(for n in $(seq "$nj"); do
-          sed -n 's/.*Epoch 1: training loss \([^,]*\), frame accuracy \([^%]*\)%, \([0-9]*\) frames.*/\3/p' \
-            "$dir/log/train.$it.$n.log"; done | paste -sd, -)
-      $cmd "$dir/log/average.$it.log" nnet-average --weights="$weights" "${models[@]}" "$tdir/nnet.iter$it"
+      weights=$(awk '$1 == "frames" { print $2 }' "${reports[@]}" | paste -sd, -)
+      $cmd "$dir/log/average.$it.log" nnet-average --weights="$weights" "${models[@]}" "$tdir/nnet.iter$it.avg"
       rm -f "${models[@]}"
-      read -r tr_loss tr_acc <<< "$(for n in $(seq "$nj"); do
-          sed -n 's/.*Epoch 1: training loss \([^,]*\), frame accuracy \([^%]*\)%, \([0-9]*\) frames.*/\1 \2 \3/p' \
-            "$dir/log/train.$it.$n.log"; done |
-        awk '{ l += $1 * $3; a += $2 * $3; f += $3 } END { if (f > 0) printf "%.6g %.6g\n", l / f, a / f }')"
-      nnet-compute-accuracy "$tdir/nnet.iter$it" "$cv_feats" "$targets" > "$tdir/cv.$it" 2> "$dir/log/cv.$it.log"
-      read -r cv_acc cv_loss <<< "$(cv_stats "$tdir/cv.$it")"
-      lr_used=$lr
-      # Kaldi nnet1's newbob, as nnet-train-frame does it: keep the average if
-      # the held-out loss went down; halve once the relative improvement is
-      # below start-halving-impr, stop when it is below end-halving-impr.
-      read -r status loss best lr halving done_training <<< "$(awk -v it="$it" -v new="$cv_loss" \
-        -v loss="$loss" -v best="$best" -v lr="$lr" -v halving="$halving" -v keep="$keep_lr_iters" \
-        -v min="$min_iters" -v start="$start_halving_impr" -v end="$end_halving_impr" \
-        -v factor="$halving_factor" 'BEGIN {
-          prev = loss; status = "rejected"; done_ = 0
-          finite = (new + 0 == new + 0) && new + 0 < 1e30 && new !~ /nan|inf/
-          if (!finite) status = "diverged"
-          else if (new < loss || it <= keep || it <= min) { status = "accepted"; loss = new; best = "nnet.iter" it }
-          if (it > keep) {
-            rel = prev > 0 ? (prev - loss) / prev : 0
-            if (halving && rel < end) { if (it > min) done_ = 1 }
-            else { if (rel < start) halving = 1; if (halving) lr *= factor }
-          }
-          printf "%s %.10g %s %.10g %d %d\n", status, loss, best, lr, halving, done_ }')"
-      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$it" "$tr_loss" "$cv_loss" "$cv_acc" "$lr_used" "$tr_acc" "$status" >> "$curve"
-      [ "$status" = accepted ] || rm -f "$tdir/nnet.iter$it"
-      iter=$it
-      printf 'iter=%s\nlr=%s\nhalving=%s\nloss=%s\nbest=%s\ndone_training=%s\n' \
-        "$iter" "$lr" "$halving" "$loss" "$best" "$done_training" > "$state"
-      echo "$0: epoch $it: training loss $tr_loss, held-out loss $cv_loss, frame accuracy $cv_acc%, $status; next learning rate $lr"
+      step "$it" --epoch-model="$tdir/nnet.iter$it.avg" --epoch-reports="$(IFS=,; echo "${reports[*]}")"
+      rm -f "$tdir/nnet.iter$it.avg" "${reports[@]}"
+      tail -1 "$tdir/curve.tsv" | awk -F'\t' -v p="$0" -v lr="$(state learn-rate)" \
+        '{ printf "%s: epoch %s: held-out loss %s, frame accuracy %s%%, %s; next learning rate %g\n", p, $1, $5, $6, $7, lr }'
     done
-    cp "$tdir/$best" "$dir/final.nnet"
-    echo "$0: best held-out loss $loss ($tdir/$best)"
+    echo "$0: best held-out loss $(state loss) ($tdir/$(state best-model))"
   fi
+  cp "$tdir/curve.tsv" "$curve"
 fi
 
 # Stage 4: the training curve as a PNG.
 if [ "$stage" -le 4 ]; then
-  if command -v gnuplot > /dev/null; then
-    gnuplot > "$dir/log/plot.log" 2>&1 <<EOF || echo "$0: gnuplot failed, see $dir/log/plot.log" >&2
-set terminal pngcairo size 1000,420 font ",10"
-set output "$dir/curve.png"
-set datafile separator "\t"
-set datafile missing "-"
-set multiplot layout 1,2 title "$(basename "$dir"): $frame_rate fps, cross-entropy training"
-set xlabel "epoch"
-set grid
-set key top right
-set ylabel "cross-entropy per frame"
-plot "$curve" using 1:2 with linespoints title "train", "" using 1:3 with linespoints title "held-out"
-set key bottom right
-set ylabel "frame accuracy (%)"
-plot "$curve" using 1:6 with linespoints title "train", "" using 1:4 with linespoints title "held-out"
-unset multiplot
-EOF
-  else
-    echo "$0: gnuplot not found, no $dir/curve.png" >&2
-  fi
+  utils/plot_curve.sh --title "$(basename "$dir"): $frame_rate fps, cross-entropy training" \
+    "$curve" "$dir/curve.png" 2> "$dir/log/plot.log" || echo "$0: no $dir/curve.png, see $dir/log/plot.log" >&2
 fi
 echo "$0: done: $dir/final.nnet, curve in $curve"

@@ -12,8 +12,10 @@
 # (ali-to-phones), which resampled alignments could cut.
 # Writes <exp-dir>/nnet.iter{0..N}, final.nnet (the last), curve.tsv (epoch,
 # held-out sMBR objective %, held-out frame accuracy %, training sMBR
-# objective %) and logs under <exp-dir>/log/.  A rerun skips the epochs
-# already finished; <ce-dir> and <ali-dir> are only read.
+# objective %), the jobs' reports report.<epoch>.<job> (nnet-train-smbr
+# --one-epoch --epoch-report: objective, frames) and logs under
+# <exp-dir>/log/.  A rerun skips the epochs already finished; <ce-dir> and
+# <ali-dir> are only read.
 set -euo pipefail
 
 # Begin configuration section.
@@ -91,10 +93,12 @@ cv_pass() {  # <epoch>: held-out sMBR objective and frame accuracy
   fi
   sed -n 's/.*Cross-validation: sMBR objective \([0-9.e+-]*\)%.*frame accuracy \([0-9.e+-]*\)%.*/\1 \2/p' "$log"
 }
-train_smbr() {  # <epoch>: frame-weighted training objective of the jobs
+train_smbr() {  # <epoch>: frame-weighted training objective of the jobs' reports
   for j in $(seq "$nj"); do
-    sed -n 's/.*Epoch 1 training: sMBR objective \([0-9.e+-]*\)%.* \([0-9]*\) frames in .*/\1 \2/p' \
-      "$dir/log/train.$1.$j.log"
+    [ -f "$dir/report.$1.$j" ] || { echo "-"; return; }
+  done
+  for j in $(seq "$nj"); do
+    awk '{ v[$1] = $2 } END { print v["objective"], v["frames"] }' "$dir/report.$1.$j"
   done | awk '{ s += $1 * $2; f += $2 } END { if (f > 0) printf "%.6g\n", s / f; else print "-" }'
 }
 
@@ -104,19 +108,17 @@ printf '0\t%s\t%s\t-\n' "$obj" "$acc" >> "$dir/curve.tsv"
 for x in $(seq "$num_iters"); do
   if ! [ -f "$dir/nnet.iter$x" ]; then
     echo "$0: epoch $x of $num_iters, $nj jobs (logs: $dir/log/train.$x.JOB.log)"
-    rm -f "$dir"/nnet.iter"$x".* "$dir/log/cv.$x.log"  # a retrained epoch is re-scored
+    rm -f "$dir"/nnet.iter"$x".* "$dir"/report."$x".* "$dir/log/cv.$x.log"  # a retrained epoch is re-scored
     # shellcheck disable=SC2086
     $cmd JOB=1:"$nj" "$dir/log/train.$x.JOB.log" \
-      nnet-train-smbr --num-iters=1 --learn-rate="$learn_rate" $opts "${common[@]}" \
+      nnet-train-smbr --one-epoch=true --epoch-report="$dir/report.$x.JOB" \
+        --learn-rate="$learn_rate" $opts "${common[@]}" \
         "$dir/nnet.iter$((x - 1))" "scp:$dir/feats.JOB.scp" "ark:$ce/pdf.ark" \
         "$dir/nnet.iter$x.JOB"
     models=()
-    weights=
-    for j in $(seq "$nj"); do
-      models+=("$dir/nnet.iter$x.$j")
-      w=$(sed -n 's/.*Epoch 1 training: .* \([0-9]*\) frames in .*/\1/p' "$dir/log/train.$x.$j.log")
-      weights=${weights:+$weights,}$w
-    done
+    for j in $(seq "$nj"); do models+=("$dir/nnet.iter$x.$j"); done
+    # The frames of each part weight its model.
+    weights=$(for j in $(seq "$nj"); do awk '$1 == "frames" { print $2 }' "$dir/report.$x.$j"; done | paste -sd, -)
     $cmd "$dir/log/average.$x.log" nnet-average --weights="$weights" "${models[@]}" \
       "$dir/nnet.iter$x.avg"
     mv "$dir/nnet.iter$x.avg" "$dir/nnet.iter$x"

@@ -254,6 +254,8 @@ void EpochDriver::Begin(Nnet<BaseFloat> *nnet) {
       resumed = true;
       LK_LOG << "Resuming after epoch " << st_.iter << " from " << opts_.dir
              << "/" << st_.best_model << ", learning rate " << st_.learn_rate;
+      // 'finished' follows this run's --max-iters, not the last run's.
+      WriteState();
     }
   }
   if (!resumed) {

@@ -492,8 +492,6 @@ void RegressCache::ForEach(
 // --------------------------------------------------------- RegressDataSets
 
 void RegressDataOptions::Register(OptionsItf *opts) {
-  opts->Register("cv-feats", &cv_feats, "Held-out feature rspecifier");
-  opts->Register("cv-targets", &cv_targets, "Held-out BSC targets rspecifier");
   opts->Register("held-out-utts", &held_out_utts,
                  "Hold out the first N utterances of the feature table "
                  "instead of --cv-feats/--cv-targets");
@@ -517,8 +515,7 @@ void RegressDataOptions::Validate() const {
 
 std::string RegressDataOptions::ToString() const {
   std::ostringstream os;
-  os << "--cv-feats=" << cv_feats << " --cv-targets=" << cv_targets
-     << " --held-out-utts=" << held_out_utts << " --cache-mb=" << cache_mb
+  os << "--held-out-utts=" << held_out_utts << " --cache-mb=" << cache_mb
      << " --cache-dir=" << cache_dir;
   return os.str();
 }

@@ -207,7 +207,8 @@ typedef std::function<void(
 
 /// Where the training and held-out frames come from and how they are kept.
 struct RegressDataOptions {
-  /// Held-out tables (both or neither).
+  /// Held-out tables (both or neither); not registered here: the trainer
+  /// copies them from TrainerIoOptions (--cv-feats, --cv-targets).
   std::string cv_feats, cv_targets;
   /// Or: hold out the first N utterances of the training tables.
   int32 held_out_utts = 0;

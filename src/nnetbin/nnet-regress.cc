@@ -10,6 +10,7 @@
 #include "base/log.h"
 #include "nnet/nnet-math.h"
 #include "nnet/nnet-regress.h"
+#include "nnet/nnet-trainer-io.h"
 #include "util/kaldi-io.h"
 #include "util/parse-options.h"
 
@@ -42,9 +43,9 @@ int main(int argc, char *argv[]) {
     newbob.Register(&po);
     RegressDataOptions data_opts;
     data_opts.Register(&po);
-    std::string checkpoint_dir, target_columns, target_names;
-    int32 num_threads = 1;
-    bool binary = true;
+    TrainerIoOptions io;
+    io.Register(&po, "Held-out BSC targets rspecifier", false);
+    std::string target_columns, target_names;
     po.Register("target-columns", &target_columns,
                 "Target columns to learn: a names file (one per line), or a "
                 "comma-separated list of names or 0-based indices (a:b "
@@ -52,12 +53,6 @@ int main(int argc, char *argv[]) {
     po.Register("target-names", &target_names,
                 "Names of the target matrices' columns, one per line (e.g. "
                 "conf/bsc_names_51.txt), for names in --target-columns");
-    po.Register("checkpoint-dir", &checkpoint_dir,
-                "Directory for per-epoch models, state and curve.tsv; an "
-                "existing state there is resumed");
-    po.Register("binary", &binary, "Write the model in binary");
-    po.Register("num-threads", &num_threads,
-                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != 4) {
       po.PrintUsage();
@@ -66,8 +61,11 @@ int main(int argc, char *argv[]) {
     reg.Validate();
     opts.Validate();
     newbob.Validate();
+    io.Validate();
+    data_opts.cv_feats = io.cv_feats;
+    data_opts.cv_targets = io.cv_targets;
     data_opts.Validate();
-    SetBlasThreads(num_threads);
+    SetBlasThreads(io.num_threads);
     const std::string feats = po.GetArg(2), targets = po.GetArg(3);
 
     Nnet<BaseFloat> am, nnet;
@@ -84,12 +82,12 @@ int main(int argc, char *argv[]) {
            << ") on the output of components 0.." << begin - 1 << ", dim "
            << nnet.DimAt(begin);
     LK_LOG << "Options: " << reg.ToString() << " " << opts.ToString() << " "
-           << newbob.ToString() << " " << data_opts.ToString()
-           << " --num-threads=" << num_threads << " ("
+           << newbob.ToString() << " " << data_opts.ToString() << " "
+           << io.ToString() << " ("
            << DescribeBlas() << ")";
 
     RegressDataSets data(data_opts, opts, feats, targets, columns,
-                         checkpoint_dir, nnet, begin);
+                         io.checkpoint_dir, nnet, begin);
     if (!data.HaveHeldOut())
       LK_WARN << "No held-out set (--held-out-utts or --cv-feats): the "
               << "learning rate is never halved";
@@ -104,9 +102,13 @@ int main(int argc, char *argv[]) {
     LK_LOG << "Regression head: " << nnet.DimAt(nnet.NumComponents() - 1)
            << " -> " << nnet.OutputDim() << " (initial bias: the training "
            << "targets' median)";
-    TrainMaeNewbob(data.Train(), data.HeldOut(), opts, newbob, checkpoint_dir,
-                   begin, &nnet, data.TrainFrames());
-    nnet.Write(po.GetArg(4), binary);
+    MaeEpochObjective objective(data.Train(), data.HeldOut(), opts, begin);
+    EpochDriverOptions driver;
+    driver.newbob = newbob;
+    driver.learn_rate = opts.learn_rate;
+    driver.train_frames = data.TrainFrames();
+    RunTrainer(io, driver, &objective, &nnet);
+    nnet.Write(po.GetArg(4), io.binary);
     LK_LOG << "Wrote the regressor (" << nnet.NumComponents()
            << " components, " << nnet.InputDim() << " -> " << nnet.OutputDim()
            << ") to " << PrintableWxfilename(po.GetArg(4));

@@ -6,6 +6,7 @@
 #include "base/log.h"
 #include "nnet/nnet-math.h"
 #include "nnet/nnet-train.h"
+#include "nnet/nnet-trainer-io.h"
 #include "util/parse-options.h"
 
 int main(int argc, char *argv[]) {
@@ -18,7 +19,9 @@ int main(int argc, char *argv[]) {
         "newbob schedule (learning rate halved once the held-out loss stops\n"
         "improving).  Targets are per-frame class ids (ali-to-pdf output) or\n"
         "posteriors (--target-type=post).  With --checkpoint-dir a killed run\n"
-        "resumes after its last finished epoch.\n"
+        "resumes after its last finished epoch.  Data-parallel training runs\n"
+        "--one-epoch jobs on parts of the data, averages them (nnet-average)\n"
+        "and lets --schedule-step judge the average (steps/train_nnet.sh).\n"
         "\n"
         "Usage: nnet-train-frame [options] <model-in> <feature-rspecifier> "
         "<targets-rspecifier> <model-out>\n"
@@ -28,21 +31,13 @@ int main(int argc, char *argv[]) {
     ParseOptions po(usage);
     NnetTrainOptions opts;
     NewbobOptions newbob;
+    TrainerIoOptions io;
     opts.Register(&po);
     newbob.Register(&po);
-    std::string cv_feats, cv_targets, target_type = "pdf", checkpoint_dir;
-    bool binary = true;
-    int32 num_threads = 1;
-    po.Register("cv-feats", &cv_feats, "Held-out feature rspecifier");
-    po.Register("cv-targets", &cv_targets, "Held-out targets rspecifier");
+    io.Register(&po, "Held-out targets rspecifier", true);
+    std::string target_type = "pdf";
     po.Register("target-type", &target_type,
                 "pdf (int32 vectors of class ids) or post (posteriors)");
-    po.Register("checkpoint-dir", &checkpoint_dir,
-                "Directory for per-epoch models, state and curve.tsv; an "
-                "existing state there is resumed");
-    po.Register("binary", &binary, "Write the model in binary");
-    po.Register("num-threads", &num_threads,
-                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != 4) {
       po.PrintUsage();
@@ -50,27 +45,32 @@ int main(int argc, char *argv[]) {
     }
     opts.Validate();
     newbob.Validate();
+    io.Validate();
     if (target_type != "pdf" && target_type != "post")
       LK_ERR << "--target-type must be pdf or post, got " << target_type;
-    if (cv_feats.empty() != cv_targets.empty())
-      LK_ERR << "--cv-feats and --cv-targets go together";
-    SetBlasThreads(num_threads);
+    SetBlasThreads(io.num_threads);
     const bool post = (target_type == "post");
     const std::string feats = po.GetArg(2), targets = po.GetArg(3);
     Nnet<BaseFloat> nnet;
     nnet.Read(po.GetArg(1));
     LK_LOG << "Training with " << opts.ToString() << " " << newbob.ToString()
-           << " --num-threads=" << num_threads << " (" << DescribeBlas() << ")";
+           << " " << io.ToString() << " (" << DescribeBlas() << ")";
     auto make_train = [&]() { return NewTableFrameSource(feats, targets, post); };
-    std::function<std::unique_ptr<FrameSource>()> make_cv;
-    if (!cv_feats.empty())
-      make_cv = [&]() { return NewTableFrameSource(cv_feats, cv_targets, post); };
+    FrameSourceMaker make_cv;
+    if (io.HaveHeldOut())
+      make_cv = [&]() {
+        return NewTableFrameSource(io.cv_feats, io.cv_targets, post);
+      };
+    XentEpochObjective objective(make_train, make_cv, opts);
+    EpochDriverOptions driver;
+    driver.newbob = newbob;
+    driver.learn_rate = opts.learn_rate;
     // The first epoch's progress lines know the total when the features
     // are a script and the targets can be read twice.
-    const int64 train_frames = CountScriptTargetFrames(feats, targets, post);
-    TrainNewbob(make_train, make_cv, opts, newbob, checkpoint_dir, &nnet,
-                train_frames);
-    nnet.Write(po.GetArg(4), binary);
+    if (!io.schedule_step)
+      driver.train_frames = CountScriptTargetFrames(feats, targets, post);
+    RunTrainer(io, driver, &objective, &nnet);
+    nnet.Write(po.GetArg(4), io.binary);
     LK_LOG << "Wrote the trained model to " << po.GetArg(4);
     return 0;
   } catch (const std::exception &e) {

@@ -8,6 +8,7 @@
 #include "hmm/alignment-utils.h"
 #include "matrix/table-types.h"
 #include "nnet/nnet-math.h"
+#include "nnet/nnet-trainer-io.h"
 #include "seq/smbr-train.h"
 #include "util/parse-options.h"
 
@@ -26,6 +27,8 @@ int main(int argc, char *argv[]) {
         "alignments (ali-to-pdf output).  With --cross-validate only the\n"
         "objective and frame accuracy of <model-in> are computed.  With\n"
         "--checkpoint-dir a killed run resumes after its last finished epoch.\n"
+        "Data-parallel training runs --one-epoch jobs on parts of the data\n"
+        "and averages them (steps/train_nnet_smbr.sh).\n"
         "\n"
         "Usage: " + name + " [options] <transition-model> <phones-rspecifier> "
         "<model-in> <feature-rspecifier> <pdf-ali-rspecifier> [<model-out>]\n"
@@ -40,11 +43,10 @@ int main(int argc, char *argv[]) {
     opts.Register(&po);
     lm_opts.Register(&po);
     graph_opts.Register(&po);
-    std::string cv_feats, cv_targets, checkpoint_dir, counts_file;
-    bool binary = true, cross_validate = false, merge_phones = true;
-    int32 num_threads = 1;
-    po.Register("cv-feats", &cv_feats, "Held-out feature rspecifier");
-    po.Register("cv-targets", &cv_targets, "Held-out pdf alignments");
+    TrainerIoOptions io;
+    io.Register(&po, "Held-out pdf alignments", true);
+    std::string counts_file;
+    bool cross_validate = false, merge_phones = true;
     po.Register("class-frame-counts", &counts_file,
                 "Vector of pdf counts for the prior (default: counted from "
                 "<pdf-ali-rspecifier>)");
@@ -53,12 +55,6 @@ int main(int argc, char *argv[]) {
                 "variants) as one token of the phone n-gram");
     po.Register("cross-validate", &cross_validate,
                 "Only evaluate <model-in> on the data (no <model-out>)");
-    po.Register("checkpoint-dir", &checkpoint_dir,
-                "Directory for per-epoch models, state and curve.tsv; an "
-                "existing state there is resumed");
-    po.Register("binary", &binary, "Write the model in binary");
-    po.Register("num-threads", &num_threads,
-                "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
     if (po.NumArgs() != (cross_validate ? 5 : 6)) {
       po.PrintUsage();
@@ -67,9 +63,11 @@ int main(int argc, char *argv[]) {
     opts.Validate();
     lm_opts.Validate();
     graph_opts.Validate();
-    if (cv_feats.empty() != cv_targets.empty())
-      LK_ERR << "--cv-feats and --cv-targets go together";
-    SetBlasThreads(num_threads);
+    io.Validate();
+    if (cross_validate && (io.one_epoch || io.schedule_step))
+      LK_ERR << "--cross-validate only evaluates: no --one-epoch or "
+             << "--schedule-step";
+    SetBlasThreads(io.num_threads);
     const std::string feats = po.GetArg(4), targets = po.GetArg(5);
     TransitionModel trans_model;
     ReadTransitionModel(po.GetArg(1), &trans_model);
@@ -84,7 +82,7 @@ int main(int argc, char *argv[]) {
     else CountPdfs(targets, trans_model.NumPdfs(), &counts);
     SmbrSetup setup;
     InitSmbrSetup(trans_model, lm, graph_opts, counts, opts, &setup);
-    if (!cross_validate)
+    if (!cross_validate && !io.schedule_step)
       setup.train_frames = CountScriptTargetFrames(feats, targets);
     auto make_train = [&]() { return NewTableFrameSource(feats, targets, false); };
     if (cross_validate) {
@@ -98,12 +96,20 @@ int main(int argc, char *argv[]) {
       return 0;
     }
     LK_LOG << "Training with " << opts.ToString() << " " << lm_opts.ToString()
-           << " --num-threads=" << num_threads << " (" << DescribeBlas() << ")";
-    std::function<std::unique_ptr<FrameSource>()> make_cv;
-    if (!cv_feats.empty())
-      make_cv = [&]() { return NewTableFrameSource(cv_feats, cv_targets, false); };
-    TrainSmbr(make_train, make_cv, opts, setup, checkpoint_dir, &nnet);
-    nnet.Write(po.GetArg(6), binary);
+           << " " << io.ToString() << " (" << DescribeBlas() << ")";
+    FrameSourceMaker make_cv;
+    if (io.HaveHeldOut())
+      make_cv = [&]() {
+        return NewTableFrameSource(io.cv_feats, io.cv_targets, false);
+      };
+    SmbrEpochObjective objective(make_train, make_cv, opts, setup);
+    EpochDriverOptions driver;
+    driver.schedule = LearnRateSchedule::kConstant;
+    driver.newbob.max_iters = opts.num_iters;
+    driver.learn_rate = opts.learn_rate;
+    driver.train_frames = setup.train_frames;
+    RunTrainer(io, driver, &objective, &nnet);
+    nnet.Write(po.GetArg(6), io.binary);
     LK_LOG << "Wrote the trained model to " << po.GetArg(6);
     return 0;
   } catch (const std::exception &e) {

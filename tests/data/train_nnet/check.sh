@@ -22,9 +22,9 @@ nnet-forward --prior="$d/pdf_counts" "$d/final.nnet" "scp:$d/data/cv/feats.scp" 
 [ "$(grep -c '^#' "$d/curve.tsv")" -eq 1 ]
 awk -F'\t' -v want="$epochs" -v pdfs="$pdfs" '!/^#/ {
     if ($1 != n) { print "row " n " is epoch " $1; exit 1 }
-    if (NF != 7) { print "row " n " has " NF " fields"; exit 1 }
-    if (n == 0) acc0 = $4
-    if ($7 == "accepted") best = $4
+    if (NF != 8) { print "row " n " has " NF " fields"; exit 1 }
+    if (n == 0) acc0 = $6
+    if ($7 == "accepted") best = $6
     n++ }
   END { if (n != want + 1) { print n - 1 " epochs in the curve, want " want; exit 1 }
         if (!(best > acc0 && best > 100 / pdfs)) {
