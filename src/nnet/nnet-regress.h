@@ -191,7 +191,7 @@ struct MaeTrainOptions : FrameSgdOptions {
   MaeTrainOptions() : FrameSgdOptions(0.02, 0.9, 2) {}
   void Register(OptionsItf *opts) {
     FrameSgdOptions::Register(
-        opts, "Learning rate (of the minibatch's mean MAE gradient)");
+        opts, "Learning rate (of the minibatch's mean MAE gradient)", false);
   }
 };
 

@@ -24,20 +24,48 @@
 
 namespace lipkit {
 
-void FrameSgdOptions::Register(OptionsItf *opts, const char *learn_rate_help) {
+void SgdTrainOptions::Register(OptionsItf *opts, const char *learn_rate_help,
+                               bool with_l2_penalty) {
+  with_l2_penalty_ = with_l2_penalty;
+  opts->Register("learn-rate", &learn_rate, learn_rate_help);
+  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
+  if (with_l2_penalty)
+    opts->Register("l2-penalty", &l2_penalty, "L2 penalty per frame (weights)");
+  opts->Register("length-tolerance", &length_tolerance,
+                 "Allowed difference in frames between features and targets "
+                 "(the longer is cut)");
+  opts->Register("max-fail-frac", &max_fail_frac,
+                 "Fraction of utterances allowed to fail in a pass");
+}
+
+void SgdTrainOptions::Validate() const {
+  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
+  if (!(momentum >= 0 && momentum < 1))
+    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
+  if (!(l2_penalty >= 0)) LK_ERR << "--l2-penalty must be >= 0";
+  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
+  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
+    LK_ERR << "--max-fail-frac must be in [0, 1]";
+}
+
+std::string SgdTrainOptions::ToString() const {
+  std::ostringstream os;
+  os << "--learn-rate=" << learn_rate << " --momentum=" << momentum;
+  if (with_l2_penalty_) os << " --l2-penalty=" << l2_penalty;
+  os << " --length-tolerance=" << length_tolerance
+     << " --max-fail-frac=" << max_fail_frac;
+  return os.str();
+}
+
+void FrameSgdOptions::Register(OptionsItf *opts, const char *learn_rate_help,
+                               bool with_l2_penalty) {
   opts->Register("minibatch-size", &minibatch_size,
                  "Frames per minibatch (one SGD step)");
   opts->Register("randomizer-size", &randomizer_size,
                  "Frames held in the shuffle buffer");
   opts->Register("randomizer-seed", &randomizer_seed,
                  "Seed of the shuffle (epoch N uses seed + N)");
-  opts->Register("learn-rate", &learn_rate, learn_rate_help);
-  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
-  opts->Register("length-tolerance", &length_tolerance,
-                 "Allowed difference in frames between features and targets "
-                 "(the longer is cut)");
-  opts->Register("max-fail-frac", &max_fail_frac,
-                 "Fraction of utterances allowed to fail in a pass");
+  SgdTrainOptions::Register(opts, learn_rate_help, with_l2_penalty);
 }
 
 void FrameSgdOptions::Validate() const {
@@ -46,38 +74,14 @@ void FrameSgdOptions::Validate() const {
   if (randomizer_size < minibatch_size)
     LK_ERR << "--randomizer-size (" << randomizer_size
            << ") must be >= --minibatch-size (" << minibatch_size << ")";
-  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
-  if (!(momentum >= 0 && momentum < 1))
-    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
-  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
-  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
-    LK_ERR << "--max-fail-frac must be in [0, 1]";
+  SgdTrainOptions::Validate();
 }
 
 std::string FrameSgdOptions::ToString() const {
   std::ostringstream os;
   os << "--minibatch-size=" << minibatch_size << " --randomizer-size="
-     << randomizer_size << " --randomizer-seed=" << randomizer_seed
-     << " --learn-rate=" << learn_rate << " --momentum=" << momentum
-     << " --length-tolerance=" << length_tolerance
-     << " --max-fail-frac=" << max_fail_frac;
-  return os.str();
-}
-
-void NnetTrainOptions::Register(OptionsItf *opts) {
-  FrameSgdOptions::Register(
-      opts, "Learning rate (the gradient is summed over the minibatch)");
-  opts->Register("l2-penalty", &l2_penalty, "L2 penalty per frame (weights)");
-}
-
-void NnetTrainOptions::Validate() const {
-  FrameSgdOptions::Validate();
-  if (!(l2_penalty >= 0)) LK_ERR << "--l2-penalty must be >= 0";
-}
-
-std::string NnetTrainOptions::ToString() const {
-  std::ostringstream os;
-  os << FrameSgdOptions::ToString() << " --l2-penalty=" << l2_penalty;
+     << randomizer_size << " --randomizer-seed=" << randomizer_seed << " "
+     << SgdTrainOptions::ToString();
   return os.str();
 }
 

@@ -18,29 +18,46 @@
 
 namespace lipkit {
 
-/// What the minibatch trainers over shuffled frames share (cross-entropy
-/// in nnet-train-frame, MAE in nnet-regress): minibatch, shuffle buffer,
-/// step and the tolerance for bad data.  The defaults that differ between
-/// the trainers are the constructor's arguments.
-struct FrameSgdOptions {
-  FrameSgdOptions(double learn_rate, double momentum, int32 length_tolerance)
+/// What every trainer's SGD shares (cross-entropy, MAE, sMBR): the step
+/// and the tolerance for bad data.  The defaults that differ between the
+/// trainers are the constructor's arguments.
+struct SgdTrainOptions {
+  SgdTrainOptions(double learn_rate, double momentum, int32 length_tolerance)
       : learn_rate(learn_rate), momentum(momentum),
         length_tolerance(length_tolerance) {}
-  int32 minibatch_size = 256;
-  /// Frames held in the shuffle buffer (memory: this x the spliced dim x 4
-  /// bytes, 110 MB for 32768 x 840).
-  int32 randomizer_size = 32768;
-  int32 randomizer_seed = 777;
   double learn_rate;
   double momentum;
+  double l2_penalty = 0.0;
   /// Largest difference in frames between features and targets; the
   /// longer one is cut.
   int32 length_tolerance;
   /// Fraction of utterances allowed to fail (bad dims, NaN, no targets)
   /// before the run is an error.
   double max_fail_frac = 0.0;
-  /// `learn_rate_help` says what the learning rate multiplies.
-  void Register(OptionsItf *opts, const char *learn_rate_help);
+  /// `learn_rate_help` says what the learning rate multiplies; `l2_penalty`
+  /// is registered (and printed) only for trainers that apply it.
+  void Register(OptionsItf *opts, const char *learn_rate_help,
+                bool with_l2_penalty);
+  void Validate() const;
+  std::string ToString() const;
+
+ private:
+  bool with_l2_penalty_ = true;
+};
+
+/// The minibatch trainers over shuffled frames (cross-entropy in
+/// nnet-train-frame, MAE in nnet-regress): the SGD options, minibatch and
+/// shuffle buffer.
+struct FrameSgdOptions : SgdTrainOptions {
+  FrameSgdOptions(double learn_rate, double momentum, int32 length_tolerance)
+      : SgdTrainOptions(learn_rate, momentum, length_tolerance) {}
+  int32 minibatch_size = 256;
+  /// Frames held in the shuffle buffer (memory: this x the spliced dim x 4
+  /// bytes, 110 MB for 32768 x 840).
+  int32 randomizer_size = 32768;
+  int32 randomizer_seed = 777;
+  void Register(OptionsItf *opts, const char *learn_rate_help,
+                bool with_l2_penalty);
   void Validate() const;
   std::string ToString() const;
 };
@@ -48,10 +65,11 @@ struct FrameSgdOptions {
 /// Cross-entropy training (RunXentEpoch, TrainNewbob).
 struct NnetTrainOptions : FrameSgdOptions {
   NnetTrainOptions() : FrameSgdOptions(0.008, 0.0, 5) {}
-  double l2_penalty = 0.0;
-  void Register(OptionsItf *opts);
-  void Validate() const;
-  std::string ToString() const;
+  void Register(OptionsItf *opts) {
+    FrameSgdOptions::Register(
+        opts, "Learning rate (the gradient is summed over the minibatch)",
+        true);
+  }
 };
 
 /// Supplies the utterances of one pass over a data set.

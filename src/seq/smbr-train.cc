@@ -25,11 +25,10 @@ namespace lipkit {
 void SmbrTrainOptions::Register(OptionsItf *opts) {
   opts->Register("acoustic-scale", &acoustic_scale,
                  "Scale on the pseudo log-likelihoods in the sequence posteriors");
-  opts->Register("learn-rate", &learn_rate,
-                 "Learning rate (one step per utterance, gradient summed over "
-                 "its frames)");
-  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
-  opts->Register("l2-penalty", &l2_penalty, "L2 penalty per frame (weights)");
+  SgdTrainOptions::Register(opts,
+                            "Learning rate (one step per utterance, gradient "
+                            "summed over its frames)",
+                            true);
   opts->Register("xent-regularize", &xent_regularize,
                  "Weight of the frame cross-entropy added to the sMBR loss");
   opts->Register("silence-phones", &silence_phones,
@@ -39,35 +38,23 @@ void SmbrTrainOptions::Register(OptionsItf *opts) {
   opts->Register("prior-floor", &prior_floor,
                  "Pdfs with a prior below this get a log-likelihood of -1e10");
   opts->Register("num-iters", &num_iters, "Number of epochs");
-  opts->Register("length-tolerance", &length_tolerance,
-                 "Allowed difference in frames between features and targets");
-  opts->Register("max-fail-frac", &max_fail_frac,
-                 "Fraction of utterances allowed to fail in a pass");
 }
 
 void SmbrTrainOptions::Validate() const {
+  SgdTrainOptions::Validate();
   if (!(acoustic_scale > 0))
     LK_ERR << "--acoustic-scale must be > 0, got " << acoustic_scale;
-  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
-  if (!(momentum >= 0 && momentum < 1))
-    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
-  if (!(l2_penalty >= 0)) LK_ERR << "--l2-penalty must be >= 0";
   if (!(xent_regularize >= 0)) LK_ERR << "--xent-regularize must be >= 0";
   if (!(prior_scale >= 0)) LK_ERR << "--prior-scale must be >= 0";
   if (num_iters < 1) LK_ERR << "--num-iters must be >= 1";
-  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
-  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
-    LK_ERR << "--max-fail-frac must be in [0, 1]";
 }
 
 std::string SmbrTrainOptions::ToString() const {
   std::ostringstream os;
-  os << "--acoustic-scale=" << acoustic_scale << " --learn-rate=" << learn_rate
-     << " --momentum=" << momentum << " --l2-penalty=" << l2_penalty
-     << " --xent-regularize=" << xent_regularize << " --silence-phones="
-     << silence_phones << " --prior-scale=" << prior_scale
-     << " --num-iters=" << num_iters << " --length-tolerance="
-     << length_tolerance << " --max-fail-frac=" << max_fail_frac;
+  os << "--acoustic-scale=" << acoustic_scale << " "
+     << SgdTrainOptions::ToString() << " --xent-regularize=" << xent_regularize
+     << " --silence-phones=" << silence_phones << " --prior-scale="
+     << prior_scale << " --num-iters=" << num_iters;
   return os.str();
 }
 

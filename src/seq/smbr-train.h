@@ -26,14 +26,13 @@
 
 namespace lipkit {
 
-struct SmbrTrainOptions {
+/// Per-utterance sMBR training: the SGD options every trainer shares (the
+/// step is per utterance, on the gradient summed over its frames: far below
+/// cross-entropy's 0.008 per 256-frame minibatch, as Kaldi's nnet1 sequence
+/// training uses 1e-5) and the sequence objective's own.
+struct SmbrTrainOptions : SgdTrainOptions {
+  SmbrTrainOptions() : SgdTrainOptions(1e-5, 0.0, 5) {}
   double acoustic_scale = 0.1;
-  /// Per-utterance SGD step on the gradient summed over its frames; far
-  /// below cross-entropy's 0.008 per 256-frame minibatch, as Kaldi's nnet1
-  /// sequence training uses 1e-5.
-  double learn_rate = 1e-5;
-  double momentum = 0.0;
-  double l2_penalty = 0.0;
   /// Weight of the frame cross-entropy added to the loss (0: none).
   double xent_regularize = 0.0;
   /// Colon-separated phone ids; frames whose reference pdf belongs to one
@@ -42,8 +41,6 @@ struct SmbrTrainOptions {
   double prior_scale = 1.0;
   double prior_floor = 1e-10;
   int32 num_iters = 4;
-  int32 length_tolerance = 5;
-  double max_fail_frac = 0.0;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
