@@ -221,33 +221,6 @@ TEST(TargetMedian, ExactOnSmallSetsBoundedOnLargeOnes) {
   EXPECT_THROW(empty.Get(&med), Error);
 }
 
-TEST(RegressShuffleBuffer, KeepsInputsAndTargetsTogether) {
-  RegressShuffleBuffer buf(100, 2, 1, 3);
-  MatrixF x(30, 2), t(30, 1);
-  for (int32 i = 0; i < 30; i++) {
-    x(i, 0) = i;
-    x(i, 1) = -i;
-    t(i, 0) = 2 * i;
-  }
-  buf.Add(x, t);
-  buf.Shuffle();
-  MatrixF bx, bt;
-  std::set<int32> seen;
-  bool moved = false;
-  int32 pos = 0;
-  while (buf.NumFrames() > 0) {
-    buf.Take(7, &bx, &bt);
-    for (int32 r = 0; r < bx.rows(); r++, pos++) {
-      EXPECT_EQ(bx(r, 1), -bx(r, 0));
-      EXPECT_EQ(bt(r, 0), 2 * bx(r, 0));
-      seen.insert(static_cast<int32>(bx(r, 0)));
-      if (bx(r, 0) != pos) moved = true;
-    }
-  }
-  EXPECT_EQ(seen.size(), 30u);
-  EXPECT_TRUE(moved);
-}
-
 TEST(RegressCache, SpillsBeyondTheBudgetAndReadsEverythingBack) {
   const std::string spill = ::testing::TempDir() + "/regress-cache.ark";
   std::multiset<float> expected, got;

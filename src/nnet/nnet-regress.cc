@@ -643,51 +643,6 @@ RegressPass RegressDataSets::HeldOut() const {
   };
 }
 
-// ---------------------------------------------------- RegressShuffleBuffer
-
-RegressShuffleBuffer::RegressShuffleBuffer(int32 capacity, int32 input_dim,
-                                           int32 target_dim, uint32 seed)
-    : capacity_(capacity), input_dim_(input_dim), target_dim_(target_dim),
-      rng_(seed) {}
-
-void RegressShuffleBuffer::Add(const MatrixF &inputs, const MatrixF &targets) {
-  LK_ASSERT(inputs.cols() == input_dim_ && targets.cols() == target_dim_ &&
-            inputs.rows() == targets.rows());
-  const int32 n = NumFrames(), add = inputs.rows(),
-              width = input_dim_ + target_dim_;
-  if (begin_ > 0) {
-    // The frames not yet taken move to the front (rows are contiguous).
-    std::memmove(rows_.data(),
-                 rows_.data() + static_cast<size_t>(begin_) * width,
-                 sizeof(BaseFloat) * static_cast<size_t>(n) * width);
-    begin_ = 0;
-    end_ = n;
-  }
-  if (end_ + add > rows_.rows())
-    rows_.conservativeResize(std::max<Eigen::Index>(end_ + add, 2 * rows_.rows()),
-                             width);
-  rows_.block(end_, 0, add, input_dim_) = inputs;
-  rows_.block(end_, input_dim_, add, target_dim_) = targets;
-  end_ += add;
-}
-
-void RegressShuffleBuffer::Shuffle() {
-  // mt19937's output is fully specified (the <random> distributions are
-  // not), so a seed gives the same model with any standard library.
-  for (int32 i = NumFrames() - 1; i > 0; i--) {
-    const int32 j = static_cast<int32>(rng_() % static_cast<uint32>(i + 1));
-    if (i != j) rows_.row(begin_ + i).swap(rows_.row(begin_ + j));
-  }
-}
-
-void RegressShuffleBuffer::Take(int32 n, MatrixF *inputs, MatrixF *targets) {
-  n = std::min(n, NumFrames());
-  *inputs = rows_.block(begin_, 0, n, input_dim_);
-  *targets = rows_.block(begin_, input_dim_, n, target_dim_);
-  begin_ += n;
-  if (begin_ == end_) begin_ = end_ = 0;
-}
-
 // ------------------------------------------------------------- training
 
 MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
@@ -701,13 +656,14 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
   sgd.learn_rate = learn_rate;
   sgd.momentum = opts.momentum;
   if (train) nnet->ResetMomentum();
-  std::unique_ptr<RegressShuffleBuffer> buffer;
+  std::unique_ptr<FrameShuffleBuffer> buffer;
+  const int32 input_dim = nnet->DimAt(begin);
   ProgressLogger progress(train ? "training frames" : "held-out frames",
                           expected_frames);
   MaeEpochResult res;
   MatrixF x, t, out, diff;
   auto run_batch = [&](int32 count) {
-    buffer->Take(count, &x, &t);
+    buffer->Take(count, input_dim, &x, &t);
     if (train) {
       const MatrixF &y = nnet->Propagate(x, begin);
       ComputeMae(y, t, &res.stats, &diff);
@@ -726,9 +682,9 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
       LK_ERR << "Targets have " << targets.cols() << " columns, the network "
              << "outputs " << nnet->OutputDim();
     if (!buffer)
-      buffer.reset(new RegressShuffleBuffer(train ? opts.randomizer_size : mb,
-                                            inputs.cols(), targets.cols(),
-                                            seed));
+      buffer.reset(new FrameShuffleBuffer(train ? opts.randomizer_size : mb,
+                                          inputs.cols() + targets.cols(), false,
+                                          seed));
     buffer->Add(inputs, targets);
     if (!train || buffer->Full()) {
       if (train) buffer->Shuffle();

@@ -20,7 +20,6 @@
 
 #include <functional>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -271,28 +270,6 @@ class RegressDataSets {
 // ---------------------------------------------------------------- training
 
 
-
-/// A bounded buffer of (input, target) frames, filled, shuffled in place
-/// and drained in minibatches.  Rows hold input then target columns so that
-/// one swap moves both.
-class RegressShuffleBuffer {
- public:
-  RegressShuffleBuffer(int32 capacity, int32 input_dim, int32 target_dim,
-                       uint32 seed);
-  int32 NumFrames() const { return end_ - begin_; }
-  bool Full() const { return NumFrames() >= capacity_; }
-  void Add(const MatrixF &inputs, const MatrixF &targets);
-  /// Fisher-Yates over the frames held.
-  void Shuffle();
-  /// Moves min(n, NumFrames()) frames from the front into the outputs.
-  void Take(int32 n, MatrixF *inputs, MatrixF *targets);
-
- private:
-  int32 capacity_, input_dim_, target_dim_;
-  std::mt19937 rng_;
-  MatrixF rows_;
-  int32 begin_ = 0, end_ = 0;
-};
 
 struct MaeEpochResult {
   MaeStats stats;

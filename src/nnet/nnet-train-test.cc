@@ -1,5 +1,5 @@
-// nnet/nnet-train-test.cc -- the shuffle buffer, training on a separable
-// synthetic task, determinism, the newbob schedule and resuming.
+// nnet/nnet-train-test.cc -- training on a separable synthetic task,
+// determinism, the newbob schedule and resuming.
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 // GCC 12 false positive inside its AVX-512 intrinsics (see nnet-component.cc).
@@ -105,32 +105,6 @@ NnetTrainOptions SmallOpts() {
   o.learn_rate = 0.01;
   o.momentum = 0.5;
   return o;
-}
-
-TEST(FrameShuffleBuffer, KeepsEveryFrameOnceWithItsTarget) {
-  FrameShuffleBuffer buf(10, 1, 3);
-  MatrixF f(7, 1);
-  Posterior p(7);
-  for (int32 i = 0; i < 7; i++) {
-    f(i, 0) = i;
-    p[i] = {{100 + i, 1.0f}};
-  }
-  buf.Add(f, p, 7);
-  buf.Add(f * 1.0f + MatrixF::Constant(7, 1, 7.0f), p, 5);  // 7..11
-  buf.Shuffle();
-  std::set<int32> seen;
-  MatrixF out;
-  FrameTargets t;
-  while (buf.NumFrames() > 0) {
-    buf.Take(5, &out, &t);
-    for (int32 r = 0; r < out.rows(); r++) {
-      int32 v = static_cast<int32>(out(r, 0));
-      EXPECT_TRUE(seen.insert(v).second);
-      EXPECT_EQ(t.ids(r, 0), 100 + (v % 7));
-    }
-  }
-  EXPECT_EQ(seen.size(), 12u);
-  EXPECT_NE(*seen.begin(), -1);
 }
 
 TEST(CountScriptTargetFrames, AlignmentsAndPosteriorsOfAFeatureScript) {

@@ -127,84 +127,6 @@ std::unique_ptr<FrameSource> NewTableFrameSource(
       feats_rspecifier, targets_rspecifier, targets_are_posteriors));
 }
 
-// ----------------------------------------------------- FrameShuffleBuffer
-
-FrameShuffleBuffer::FrameShuffleBuffer(int32 capacity, int32 dim, uint32 seed)
-    : capacity_(capacity), dim_(dim), rng_(seed) {
-  Reserve(capacity, 1);
-}
-
-void FrameShuffleBuffer::Reserve(int32 frames, int32 width) {
-  int32 rows = feats_.rows(), cols = targets_.ids.cols();
-  if (frames > rows || width > cols) {
-    int32 new_rows = std::max(frames, rows < frames ? 2 * rows : rows);
-    int32 new_cols = std::max(width, cols);
-    feats_.conservativeResize(new_rows, dim_);
-    targets_.ids.conservativeResize(new_rows, new_cols);
-    targets_.weights.conservativeResize(new_rows, new_cols);
-    if (new_cols > cols) {
-      targets_.ids.rightCols(new_cols - cols).setConstant(-1);
-      targets_.weights.rightCols(new_cols - cols).setZero();
-    }
-  }
-}
-
-void FrameShuffleBuffer::Add(const MatrixF &feats, const Posterior &targets,
-                             int32 num_frames) {
-  LK_ASSERT(feats.cols() == dim_ && feats.rows() >= num_frames &&
-            static_cast<int32>(targets.size()) >= num_frames);
-  if (begin_ > 0) {
-    // Move the frames not yet taken to the front (rows are contiguous).
-    int32 n = NumFrames(), w = targets_.ids.cols();
-    std::memmove(feats_.data(), feats_.data() + static_cast<size_t>(begin_) * dim_,
-                 sizeof(float) * static_cast<size_t>(n) * dim_);
-    std::memmove(targets_.ids.data(),
-                 targets_.ids.data() + static_cast<size_t>(begin_) * w,
-                 sizeof(int32) * static_cast<size_t>(n) * w);
-    std::memmove(targets_.weights.data(),
-                 targets_.weights.data() + static_cast<size_t>(begin_) * w,
-                 sizeof(float) * static_cast<size_t>(n) * w);
-    begin_ = 0;
-    end_ = n;
-  }
-  size_t width = 1;
-  for (int32 t = 0; t < num_frames; t++)
-    width = std::max(width, targets[t].size());
-  Reserve(end_ + num_frames, width);
-  feats_.middleRows(end_, num_frames) = feats.topRows(num_frames);
-  const int32 w = targets_.ids.cols();
-  for (int32 t = 0; t < num_frames; t++) {
-    const auto &frame = targets[t];
-    for (int32 k = 0; k < w; k++) {
-      bool have = k < static_cast<int32>(frame.size());
-      targets_.ids(end_ + t, k) = have ? frame[k].first : -1;
-      targets_.weights(end_ + t, k) = have ? frame[k].second : 0.0f;
-    }
-  }
-  end_ += num_frames;
-}
-
-void FrameShuffleBuffer::Shuffle() {
-  // Fisher-Yates with mt19937's fully specified output (the distributions of
-  // <random> differ between standard libraries; the bias of % is < 1e-5).
-  for (int32 i = NumFrames() - 1; i > 0; i--) {
-    int32 j = static_cast<int32>(rng_() % static_cast<uint32>(i + 1));
-    if (i == j) continue;
-    feats_.row(begin_ + i).swap(feats_.row(begin_ + j));
-    targets_.ids.row(begin_ + i).swap(targets_.ids.row(begin_ + j));
-    targets_.weights.row(begin_ + i).swap(targets_.weights.row(begin_ + j));
-  }
-}
-
-void FrameShuffleBuffer::Take(int32 n, MatrixF *feats, FrameTargets *targets) {
-  n = std::min(n, NumFrames());
-  *feats = feats_.middleRows(begin_, n);
-  targets->ids = targets_.ids.middleRows(begin_, n);
-  targets->weights = targets_.weights.middleRows(begin_, n);
-  begin_ += n;
-  if (begin_ == end_) begin_ = end_ = 0;
-}
-
 // ------------------------------------------------------------ RunXentEpoch
 
 bool CheckTrainingUtterance(const std::string &key, const MatrixF &feats,
@@ -266,7 +188,7 @@ EpochResult RunXentEpoch(FrameSource *source, bool train,
 
   if (train) nnet->ResetMomentum();
   FrameShuffleBuffer buffer(train ? opts.randomizer_size : mb,
-                            nnet->DimAt(begin), seed);
+                            nnet->DimAt(begin), true, seed);
   ProgressLogger progress(train ? "training frames" : "held-out frames",
                           expected_frames);
   EpochResult res;
@@ -297,7 +219,7 @@ EpochResult RunXentEpoch(FrameSource *source, bool train,
       continue;
     }
     nnet->Feedforward(feats, &x, 0, begin);
-    buffer.Add(x, targets, frames);
+    buffer.Add(x, &targets, frames);
     res.num_done++;
     if (!train || buffer.Full()) {
       if (train) buffer.Shuffle();

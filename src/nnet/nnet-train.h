@@ -8,12 +8,12 @@
 
 #include <functional>
 #include <memory>
-#include <random>
 #include <string>
 
 #include "nnet/nnet-epoch-driver.h"
 #include "nnet/nnet-loss.h"
 #include "nnet/nnet-nnet.h"
+#include "nnet/nnet-shuffle-buffer.h"
 #include "util/options-itf.h"
 
 namespace lipkit {
@@ -88,29 +88,6 @@ class FrameSource {
 std::unique_ptr<FrameSource> NewTableFrameSource(
     const std::string &feats_rspecifier, const std::string &targets_rspecifier,
     bool targets_are_posteriors);
-
-/// A bounded buffer of frames (input-transformed features and targets)
-/// that is filled, shuffled in place and drained in minibatches.
-class FrameShuffleBuffer {
- public:
-  FrameShuffleBuffer(int32 capacity, int32 dim, uint32 seed);
-  int32 NumFrames() const { return end_ - begin_; }
-  bool Full() const { return NumFrames() >= capacity_; }
-  /// Appends the first `num_frames` rows of feats and targets.
-  void Add(const MatrixF &feats, const Posterior &targets, int32 num_frames);
-  /// Fisher-Yates over the frames held (row swaps, no second copy).
-  void Shuffle();
-  /// Moves min(n, NumFrames()) frames from the front into the outputs.
-  void Take(int32 n, MatrixF *feats, FrameTargets *targets);
-
- private:
-  void Reserve(int32 frames, int32 width);
-  int32 capacity_, dim_;
-  std::mt19937 rng_;
-  MatrixF feats_;
-  FrameTargets targets_;
-  int32 begin_ = 0, end_ = 0;
-};
 
 /// Outcome of one pass.
 struct EpochResult {
