@@ -5,7 +5,8 @@
 # --random-init true the same network from a random start (the baseline).
 # Writes <dir>/final.nnet, target_names.txt (its output columns),
 # fbank.conf (the features it expects), train/ (checkpoints, curve.tsv;
-# rerunning resumes) and log/regress.log.
+# rerunning resumes), curve.png (utils/plot_curve.sh, if gnuplot is there)
+# and log/regress.log.
 set -euo pipefail
 
 # Begin configuration section.
@@ -51,4 +52,6 @@ nnet-regress $regress_opts --random-init="$random_init" --target-names="$target_
   2> "$dir/log/regress.log" || { echo "$0: nnet-regress failed (see $dir/log/regress.log)" >&2; exit 1; }
 cp "$target_columns" "$dir/target_names.txt"
 cp "$fbank_config" "$dir/fbank.conf"
+"$root/utils/plot_curve.sh" --title "$(basename "$dir"): MAE regression" "$dir/train/curve.tsv" "$dir/curve.png" \
+  2> "$dir/log/plot.log" || echo "$0: no $dir/curve.png, see $dir/log/plot.log" >&2
 tail -n 1 "$dir/log/regress.log" >&2
