@@ -124,9 +124,9 @@ TEST(EpochDriver, NewbobAcceptsRejectsHalvesAndStops) {
   EXPECT_EQ(obj.learn_rates, (std::vector<double>{0.8, 0.8, 0.4, 0.2}));
   // Epoch 2 was rejected: epoch 3 trained from epoch 1's model.
   EXPECT_EQ(EpochsIn(nnet), 3.0f);
-  EXPECT_EQ(CurveStatus(dir), (std::vector<std::string>{
-                                  "initial", "accepted", "rejected",
-                                  "accepted", "accepted"}));
+  EXPECT_EQ(CurveStatus(dir),
+            (std::vector<std::string>{"initial", "accepted", "rejected",
+                                      "accepted", "accepted"}));
   NewbobState st;
   st.Read(dir + "/state");
   EXPECT_EQ(st.iter, 4);
@@ -182,8 +182,8 @@ TEST(EpochDriver, EpochFinishedFromOutsideEqualsOneRunInside) {
     step.Begin(&current);
     if (step.Done()) break;
     Nnet<BaseFloat> trained(current);
-    EpochStats tr = b.Train(step.State().iter + 1, step.State().learn_rate, 0,
-                            &trained);
+    EpochStats tr =
+        b.Train(step.State().iter + 1, step.State().learn_rate, 0, &trained);
     step.FinishEpoch(CombineEpochStats({tr, tr}), &trained, &current);
   }
   EXPECT_EQ(a.learn_rates, b.learn_rates);
@@ -203,8 +203,8 @@ TEST(EpochDriver, ConstantScheduleKeepsEveryEpoch) {
   RunEpochs(opts, &obj, &nnet);
   EXPECT_EQ(obj.learn_rates, (std::vector<double>{0.8, 0.8, 0.8}));
   EXPECT_EQ(EpochsIn(nnet), 3.0f);
-  EXPECT_EQ(CurveStatus(dir), (std::vector<std::string>{
-                                  "initial", "trained", "trained", "trained"}));
+  EXPECT_EQ(CurveStatus(dir), (std::vector<std::string>{"initial", "trained",
+                                                        "trained", "trained"}));
   NewbobState st;
   st.Read(dir + "/state");
   EXPECT_EQ(st.best_model, "nnet.iter3");

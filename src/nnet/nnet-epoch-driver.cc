@@ -19,8 +19,9 @@ void NewbobOptions::Register(OptionsItf *opts) {
   opts->Register("max-iters", &max_iters, "Maximum number of epochs");
   opts->Register("min-iters", &min_iters,
                  "Epochs run (and accepted) before stopping is allowed");
-  opts->Register("keep-lr-iters", &keep_lr_iters,
-                 "Epochs at the initial learning rate before halving may start");
+  opts->Register(
+      "keep-lr-iters", &keep_lr_iters,
+      "Epochs at the initial learning rate before halving may start");
   opts->Register("halving-factor", &halving_factor,
                  "Learning-rate factor per epoch once halving has started");
   opts->Register("start-halving-impr", &start_halving_impr,
@@ -176,8 +177,9 @@ EpochStats CombineEpochStats(const std::vector<EpochStats> &parts) {
   }
   if (sum.frames <= 0) LK_ERR << "The epoch reports have no frames";
   // The accuracy is kept only if every part has one.
-  const bool have_acc = std::all_of(parts.begin(), parts.end(),
-                                    [](const EpochStats &p) { return p.accuracy >= 0; });
+  const bool have_acc =
+      std::all_of(parts.begin(), parts.end(),
+                  [](const EpochStats &p) { return p.accuracy >= 0; });
   sum.loss /= sum.frames;
   sum.objective /= sum.frames;
   sum.accuracy = have_acc ? sum.accuracy / sum.frames : -1.0;

@@ -36,10 +36,10 @@ struct NewbobState {
   int32 iter = 0;           ///< epochs finished
   double learn_rate = 0.0;  ///< for the next epoch
   bool halving = false;
-  double loss = 0.0;        ///< held-out loss of the accepted model
-  std::string best_model;   ///< file name (inside the dir) of that model
-  bool done = false;        ///< the schedule has ended (newbob's verdict)
-  int64 train_frames = 0;   ///< frames of one training pass (for ETA)
+  double loss = 0.0;       ///< held-out loss of the accepted model
+  std::string best_model;  ///< file name (inside the dir) of that model
+  bool done = false;       ///< the schedule has ended (newbob's verdict)
+  int64 train_frames = 0;  ///< frames of one training pass (for ETA)
   /// Written, not read: done, or iter reached the run's maximum; what a
   /// script driving the epochs one at a time (EpochDriver::FinishEpoch)
   /// loops on.
@@ -79,7 +79,9 @@ struct EpochStats {
   double accuracy = -1.0;  ///< frame accuracy in %; < 0: none
   int64 frames = 0;
   double seconds = 0.0;
-  double FramesPerSecond() const { return seconds > 0 ? frames / seconds : 0.0; }
+  double FramesPerSecond() const {
+    return seconds > 0 ? frames / seconds : 0.0;
+  }
   /// The report of a one-epoch run ("key value" lines), for the step that
   /// judges the epoch (FinishEpoch()).
   void Write(const std::string &filename) const;
@@ -102,8 +104,8 @@ class EpochObjective {
   /// The training pass of epoch `iter` (1-based: seeds may depend on it) at
   /// `learn_rate`; `expected_frames` (0: unknown) gives progress lines an
   /// ETA.  Logs its summary line.
-  virtual EpochStats Train(int32 iter, double learn_rate,
-                           int64 expected_frames, Nnet<BaseFloat> *nnet) = 0;
+  virtual EpochStats Train(int32 iter, double learn_rate, int64 expected_frames,
+                           Nnet<BaseFloat> *nnet) = 0;
   /// The held-out pass of the model after epoch `iter` (0: the initial
   /// model).  Only called if HasHeldOut().
   virtual EpochStats HeldOut(int32 iter, Nnet<BaseFloat> *nnet) = 0;

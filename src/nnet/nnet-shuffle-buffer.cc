@@ -12,7 +12,9 @@ namespace lipkit {
 
 FrameShuffleBuffer::FrameShuffleBuffer(int32 capacity, int32 float_dim,
                                        bool posteriors, uint32 seed)
-    : capacity_(capacity), dim_(float_dim), posteriors_(posteriors),
+    : capacity_(capacity),
+      dim_(float_dim),
+      posteriors_(posteriors),
       rng_(seed) {
   Reserve(capacity, 1);
 }

@@ -65,10 +65,10 @@ void TrainerIoOptions::Validate() const {
 std::string TrainerIoOptions::ToString() const {
   std::ostringstream os;
   os << "--cv-feats=" << cv_feats << " --cv-targets=" << cv_targets
-     << " --checkpoint-dir=" << checkpoint_dir << " --binary="
-     << (binary ? "true" : "false") << " --num-threads=" << num_threads;
-  if (one_epoch)
-    os << " --one-epoch=true --epoch-report=" << epoch_report;
+     << " --checkpoint-dir=" << checkpoint_dir
+     << " --binary=" << (binary ? "true" : "false")
+     << " --num-threads=" << num_threads;
+  if (one_epoch) os << " --one-epoch=true --epoch-report=" << epoch_report;
   if (schedule_step)
     os << " --schedule-step=true --epoch-model=" << epoch_model
        << " --epoch-reports=" << epoch_reports;
@@ -93,8 +93,9 @@ void RunTrainer(const TrainerIoOptions &io, EpochDriverOptions driver,
   step.Begin(nnet);
   if (!io.epoch_model.empty()) {
     if (step.Done())
-      LK_ERR << "The schedule in " << io.checkpoint_dir << " has finished (epoch "
-             << step.State().iter << "); no epoch to judge";
+      LK_ERR << "The schedule in " << io.checkpoint_dir
+             << " has finished (epoch " << step.State().iter
+             << "); no epoch to judge";
     std::vector<std::string> files;
     SplitStringToVector(io.epoch_reports, ",", true, &files);
     std::vector<EpochStats> parts(files.size());
