@@ -202,6 +202,25 @@ void EpochObjective::CheckResumed(const Nnet<BaseFloat> &,
 
 // ------------------------------------------------------------ EpochDriver
 
+EpochDriverOptions NewbobSchedule(const NewbobOptions &newbob,
+                                  double learn_rate, int64 train_frames) {
+  EpochDriverOptions o;
+  o.newbob = newbob;
+  o.learn_rate = learn_rate;
+  o.train_frames = train_frames;
+  return o;
+}
+
+EpochDriverOptions ConstantSchedule(int32 num_iters, double learn_rate,
+                                    int64 train_frames) {
+  EpochDriverOptions o;
+  o.schedule = LearnRateSchedule::kConstant;
+  o.newbob.max_iters = num_iters;
+  o.learn_rate = learn_rate;
+  o.train_frames = train_frames;
+  return o;
+}
+
 EpochDriver::EpochDriver(const EpochDriverOptions &opts,
                          EpochObjective *objective)
     : opts_(opts), objective_(objective),

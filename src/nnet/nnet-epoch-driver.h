@@ -141,6 +141,14 @@ struct EpochDriverOptions {
   int64 train_frames = 0;
 };
 
+/// The newbob schedule of `newbob` from `learn_rate` (no directory).
+EpochDriverOptions NewbobSchedule(const NewbobOptions &newbob,
+                                  double learn_rate, int64 train_frames = 0);
+
+/// The constant schedule: `num_iters` epochs at `learn_rate`.
+EpochDriverOptions ConstantSchedule(int32 num_iters, double learn_rate,
+                                    int64 train_frames = 0);
+
 /// Runs the epochs of one training.  With a held-out set and the newbob
 /// schedule, an epoch is kept if the held-out loss went down (else it is
 /// rejected and the previous model stays); halving starts once the relative

@@ -752,11 +752,9 @@ void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
                     Nnet<BaseFloat> *nnet, int64 train_frames) {
   opts.Validate();
   MaeEpochObjective objective(train, heldout, opts, begin);
-  EpochDriverOptions driver;
-  driver.newbob = newbob;
-  driver.learn_rate = opts.learn_rate;
+  EpochDriverOptions driver =
+      NewbobSchedule(newbob, opts.learn_rate, train_frames);
   driver.dir = dir;
-  driver.train_frames = train_frames;
   RunEpochs(driver, &objective, nnet);
 }
 

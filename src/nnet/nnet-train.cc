@@ -316,11 +316,9 @@ void TrainNewbob(const FrameSourceMaker &make_train,
                  int64 train_frames) {
   opts.Validate();
   XentEpochObjective objective(make_train, make_heldout, opts);
-  EpochDriverOptions driver;
-  driver.newbob = newbob;
-  driver.learn_rate = opts.learn_rate;
+  EpochDriverOptions driver =
+      NewbobSchedule(newbob, opts.learn_rate, train_frames);
   driver.dir = dir;
-  driver.train_frames = train_frames;
   RunEpochs(driver, &objective, nnet);
 }
 

@@ -103,11 +103,8 @@ int main(int argc, char *argv[]) {
            << " -> " << nnet.OutputDim() << " (initial bias: the training "
            << "targets' median)";
     MaeEpochObjective objective(data.Train(), data.HeldOut(), opts, begin);
-    EpochDriverOptions driver;
-    driver.newbob = newbob;
-    driver.learn_rate = opts.learn_rate;
-    driver.train_frames = data.TrainFrames();
-    RunTrainer(io, driver, &objective, &nnet);
+    RunTrainer(io, NewbobSchedule(newbob, opts.learn_rate, data.TrainFrames()),
+               &objective, &nnet);
     nnet.Write(po.GetArg(4), io.binary);
     LK_LOG << "Wrote the regressor (" << nnet.NumComponents()
            << " components, " << nnet.InputDim() << " -> " << nnet.OutputDim()

@@ -62,14 +62,12 @@ int main(int argc, char *argv[]) {
         return NewTableFrameSource(io.cv_feats, io.cv_targets, post);
       };
     XentEpochObjective objective(make_train, make_cv, opts);
-    EpochDriverOptions driver;
-    driver.newbob = newbob;
-    driver.learn_rate = opts.learn_rate;
     // The first epoch's progress lines know the total when the features
     // are a script and the targets can be read twice.
-    if (!io.schedule_step)
-      driver.train_frames = CountScriptTargetFrames(feats, targets, post);
-    RunTrainer(io, driver, &objective, &nnet);
+    const int64 train_frames =
+        io.schedule_step ? 0 : CountScriptTargetFrames(feats, targets, post);
+    RunTrainer(io, NewbobSchedule(newbob, opts.learn_rate, train_frames),
+               &objective, &nnet);
     nnet.Write(po.GetArg(4), io.binary);
     LK_LOG << "Wrote the trained model to " << po.GetArg(4);
     return 0;

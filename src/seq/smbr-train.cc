@@ -312,12 +312,9 @@ void TrainSmbr(const FrameSourceMaker &make_train,
                const std::string &dir, Nnet<BaseFloat> *nnet) {
   opts.Validate();
   SmbrEpochObjective objective(make_train, make_heldout, opts, setup);
-  EpochDriverOptions driver;
-  driver.schedule = LearnRateSchedule::kConstant;
-  driver.newbob.max_iters = opts.num_iters;
-  driver.learn_rate = opts.learn_rate;
+  EpochDriverOptions driver =
+      ConstantSchedule(opts.num_iters, opts.learn_rate, setup.train_frames);
   driver.dir = dir;
-  driver.train_frames = setup.train_frames;
   RunEpochs(driver, &objective, nnet);
 }
 

@@ -103,12 +103,10 @@ int main(int argc, char *argv[]) {
         return NewTableFrameSource(io.cv_feats, io.cv_targets, false);
       };
     SmbrEpochObjective objective(make_train, make_cv, opts, setup);
-    EpochDriverOptions driver;
-    driver.schedule = LearnRateSchedule::kConstant;
-    driver.newbob.max_iters = opts.num_iters;
-    driver.learn_rate = opts.learn_rate;
-    driver.train_frames = setup.train_frames;
-    RunTrainer(io, driver, &objective, &nnet);
+    RunTrainer(io,
+               ConstantSchedule(opts.num_iters, opts.learn_rate,
+                                setup.train_frames),
+               &objective, &nnet);
     nnet.Write(po.GetArg(6), io.binary);
     LK_LOG << "Wrote the trained model to " << po.GetArg(6);
     return 0;
