@@ -492,8 +492,6 @@ void RegressCache::ForEach(
 // --------------------------------------------------------- RegressDataSets
 
 void RegressDataOptions::Register(OptionsItf *opts) {
-  opts->Register("cv-feats", &cv_feats, "Held-out feature rspecifier");
-  opts->Register("cv-targets", &cv_targets, "Held-out BSC targets rspecifier");
   opts->Register("held-out-utts", &held_out_utts,
                  "Hold out the first N utterances of the feature table "
                  "instead of --cv-feats/--cv-targets");
@@ -517,8 +515,7 @@ void RegressDataOptions::Validate() const {
 
 std::string RegressDataOptions::ToString() const {
   std::ostringstream os;
-  os << "--cv-feats=" << cv_feats << " --cv-targets=" << cv_targets
-     << " --held-out-utts=" << held_out_utts << " --cache-mb=" << cache_mb
+  os << "--held-out-utts=" << held_out_utts << " --cache-mb=" << cache_mb
      << " --cache-dir=" << cache_dir;
   return os.str();
 }
@@ -646,51 +643,6 @@ RegressPass RegressDataSets::HeldOut() const {
   };
 }
 
-// ---------------------------------------------------- RegressShuffleBuffer
-
-RegressShuffleBuffer::RegressShuffleBuffer(int32 capacity, int32 input_dim,
-                                           int32 target_dim, uint32 seed)
-    : capacity_(capacity), input_dim_(input_dim), target_dim_(target_dim),
-      rng_(seed) {}
-
-void RegressShuffleBuffer::Add(const MatrixF &inputs, const MatrixF &targets) {
-  LK_ASSERT(inputs.cols() == input_dim_ && targets.cols() == target_dim_ &&
-            inputs.rows() == targets.rows());
-  const int32 n = NumFrames(), add = inputs.rows(),
-              width = input_dim_ + target_dim_;
-  if (begin_ > 0) {
-    // The frames not yet taken move to the front (rows are contiguous).
-    std::memmove(rows_.data(),
-                 rows_.data() + static_cast<size_t>(begin_) * width,
-                 sizeof(BaseFloat) * static_cast<size_t>(n) * width);
-    begin_ = 0;
-    end_ = n;
-  }
-  if (end_ + add > rows_.rows())
-    rows_.conservativeResize(std::max<Eigen::Index>(end_ + add, 2 * rows_.rows()),
-                             width);
-  rows_.block(end_, 0, add, input_dim_) = inputs;
-  rows_.block(end_, input_dim_, add, target_dim_) = targets;
-  end_ += add;
-}
-
-void RegressShuffleBuffer::Shuffle() {
-  // mt19937's output is fully specified (the <random> distributions are
-  // not), so a seed gives the same model with any standard library.
-  for (int32 i = NumFrames() - 1; i > 0; i--) {
-    const int32 j = static_cast<int32>(rng_() % static_cast<uint32>(i + 1));
-    if (i != j) rows_.row(begin_ + i).swap(rows_.row(begin_ + j));
-  }
-}
-
-void RegressShuffleBuffer::Take(int32 n, MatrixF *inputs, MatrixF *targets) {
-  n = std::min(n, NumFrames());
-  *inputs = rows_.block(begin_, 0, n, input_dim_);
-  *targets = rows_.block(begin_, input_dim_, n, target_dim_);
-  begin_ += n;
-  if (begin_ == end_) begin_ = end_ = 0;
-}
-
 // ------------------------------------------------------------- training
 
 MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
@@ -704,13 +656,14 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
   sgd.learn_rate = learn_rate;
   sgd.momentum = opts.momentum;
   if (train) nnet->ResetMomentum();
-  std::unique_ptr<RegressShuffleBuffer> buffer;
+  std::unique_ptr<FrameShuffleBuffer> buffer;
+  const int32 input_dim = nnet->DimAt(begin);
   ProgressLogger progress(train ? "training frames" : "held-out frames",
                           expected_frames);
   MaeEpochResult res;
   MatrixF x, t, out, diff;
   auto run_batch = [&](int32 count) {
-    buffer->Take(count, &x, &t);
+    buffer->Take(count, input_dim, &x, &t);
     if (train) {
       const MatrixF &y = nnet->Propagate(x, begin);
       ComputeMae(y, t, &res.stats, &diff);
@@ -729,9 +682,9 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
       LK_ERR << "Targets have " << targets.cols() << " columns, the network "
              << "outputs " << nnet->OutputDim();
     if (!buffer)
-      buffer.reset(new RegressShuffleBuffer(train ? opts.randomizer_size : mb,
-                                            inputs.cols(), targets.cols(),
-                                            seed));
+      buffer.reset(new FrameShuffleBuffer(train ? opts.randomizer_size : mb,
+                                          inputs.cols() + targets.cols(), false,
+                                          seed));
     buffer->Add(inputs, targets);
     if (!train || buffer->Full()) {
       if (train) buffer->Shuffle();
@@ -747,119 +700,62 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
 
 namespace {
 
-std::string MaeCurveLine(int32 iter, double lr, const MaeEpochResult *tr,
-                         const MaeEpochResult *cv, const char *status) {
-  std::ostringstream os;
-  os.precision(6);
-  os << iter << '\t' << lr << '\t';
-  if (tr) os << tr->stats.Mae();
-  else os << '-';
-  os << '\t';
-  if (cv) os << cv->stats.Mae();
-  else os << '-';
-  os << '\t' << status << '\t';
-  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
-  else os << '-';
-  return os.str();
+EpochStats MaeEpochStats(const MaeEpochResult &r) {
+  EpochStats s;
+  s.loss = s.objective = r.stats.Mae();
+  s.frames = r.stats.num_frames;
+  s.seconds = r.seconds;
+  return s;
 }
 
 }  // namespace
+
+EpochStats MaeEpochObjective::Train(int32 iter, double learn_rate,
+                                    int64 expected_frames,
+                                    Nnet<BaseFloat> *nnet) {
+  const MaeEpochResult tr =
+      RunMaeEpoch(train_, true, opts_, learn_rate, opts_.randomizer_seed + iter,
+                  expected_frames, begin_, nnet);
+  LK_LOG << "Epoch " << iter << ": training MAE " << tr.stats.Mae() << ", "
+         << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
+         << static_cast<int64>(tr.FramesPerSecond())
+         << " frames/s), learning rate " << learn_rate;
+  return MaeEpochStats(tr);
+}
+
+EpochStats MaeEpochObjective::HeldOut(int32 iter, Nnet<BaseFloat> *nnet) {
+  const MaeEpochResult cv =
+      RunMaeEpoch(heldout_, false, opts_, 0.0, 0, 0, begin_, nnet);
+  if (iter == 0)
+    LK_LOG << "Epoch 0 (initial model): held-out MAE " << cv.stats.Mae()
+           << " over " << cv.stats.num_frames << " frames";
+  return MaeEpochStats(cv);
+}
+
+void MaeEpochObjective::CheckResumed(const Nnet<BaseFloat> &saved,
+                                     const Nnet<BaseFloat> &built,
+                                     const std::string &dir) const {
+  if (saved.NumComponents() != built.NumComponents() ||
+      saved.InputDim() != built.InputDim() ||
+      saved.OutputDim() != built.OutputDim() ||
+      FirstTrainable(saved) != FirstTrainable(built))
+    LK_ERR << "Cannot resume from " << dir << ": its model ("
+           << saved.NumComponents() << " components, " << saved.InputDim()
+           << " -> " << saved.OutputDim() << ") is not the one this run builds ("
+           << built.NumComponents() << " components, " << built.InputDim()
+           << " -> " << built.OutputDim() << "); use a new --checkpoint-dir";
+}
 
 void TrainMaeNewbob(const RegressPass &train, const RegressPass &heldout,
                     const MaeTrainOptions &opts, const NewbobOptions &newbob,
                     const std::string &dir, int32 begin,
                     Nnet<BaseFloat> *nnet, int64 train_frames) {
   opts.Validate();
-  newbob.Validate();
-  const bool have_cv = static_cast<bool>(heldout);
-  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
-  NewbobState st;
-  bool resumed = false;
-  if (!dir.empty()) {
-    MakeDirectories(dir);
-    if (FileExists(state_file)) {
-      st.Read(state_file);
-      Nnet<BaseFloat> saved;
-      saved.Read(dir + "/" + st.best_model);
-      if (saved.NumComponents() != nnet->NumComponents() ||
-          saved.InputDim() != nnet->InputDim() ||
-          saved.OutputDim() != nnet->OutputDim() ||
-          FirstTrainable(saved) != FirstTrainable(*nnet))
-        LK_ERR << "Cannot resume from " << dir << ": its model "
-               << st.best_model << " (" << saved.NumComponents()
-               << " components, " << saved.InputDim() << " -> "
-               << saved.OutputDim() << ") is not the one this run builds ("
-               << nnet->NumComponents() << " components, "
-               << nnet->InputDim() << " -> " << nnet->OutputDim()
-               << "); use a new --checkpoint-dir";
-      *nnet = saved;
-      resumed = true;
-      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
-             << st.best_model << ", learning rate " << st.learn_rate;
-    }
-  }
-  if (!resumed) {
-    st.learn_rate = opts.learn_rate;
-    MaeEpochResult cv0;
-    if (have_cv) {
-      cv0 = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, nnet);
-      st.loss = cv0.stats.Mae();
-      LK_LOG << "Epoch 0 (initial model): held-out MAE " << st.loss
-             << " over " << cv0.stats.num_frames << " frames";
-    }
-    if (!dir.empty()) {
-      st.best_model = "nnet.init";
-      nnet->Write(dir + "/" + st.best_model, true);
-      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-mae\theldout-mae\t"
-                              "status\tframes/s\n";
-      AppendLine(curve, MaeCurveLine(0, st.learn_rate, nullptr,
-                                     have_cv ? &cv0 : nullptr, "initial"));
-      st.Write(state_file);
-    }
-  }
-  if (st.train_frames == 0) st.train_frames = train_frames;
-  if (!have_cv && !st.done)
-    LK_LOG << "No held-out set: training " << newbob.max_iters
-           << " epochs at a constant learning rate";
-  while (!st.done && st.iter < newbob.max_iters) {
-    const int32 iter = st.iter + 1;
-    Nnet<BaseFloat> trained(*nnet);
-    MaeEpochResult tr =
-        RunMaeEpoch(train, true, opts, st.learn_rate,
-                    opts.randomizer_seed + iter, st.train_frames, begin,
-                    &trained);
-    st.train_frames = tr.stats.num_frames;
-    LK_LOG << "Epoch " << iter << ": training MAE " << tr.stats.Mae() << ", "
-           << tr.stats.num_frames << " frames in " << tr.seconds << " s ("
-           << static_cast<int64>(tr.FramesPerSecond())
-           << " frames/s), learning rate " << st.learn_rate;
-    const char *status = "trained";
-    MaeEpochResult cv;
-    const double lr_used = st.learn_rate;
-    if (!have_cv) {
-      CheckNoHeldoutEpoch(iter, "MAE", tr.stats.Mae(), st.learn_rate);
-      *nnet = std::move(trained);
-      st.iter = iter;
-      st.best_model = "nnet.iter" + std::to_string(iter);
-    } else {
-      cv = RunMaeEpoch(heldout, false, opts, 0.0, 0, 0, begin, &trained);
-      const bool accept =
-          NewbobJudgeEpoch(newbob, iter, "MAE", cv.stats.Mae(), "", &st);
-      status = accept ? "accepted" : "rejected";
-      if (accept) *nnet = std::move(trained);
-    }
-    if (!dir.empty()) {
-      if (std::string(status) != "rejected")
-        nnet->Write(dir + "/" + st.best_model, true);
-      AppendLine(curve, MaeCurveLine(iter, lr_used, &tr,
-                                     have_cv ? &cv : nullptr, status));
-      st.Write(state_file);
-    }
-  }
-  if (have_cv)
-    LK_LOG << "Training finished after " << st.iter
-           << " epochs; best held-out MAE " << st.loss << " ("
-           << st.best_model << ")";
+  MaeEpochObjective objective(train, heldout, opts, begin);
+  EpochDriverOptions driver =
+      NewbobSchedule(newbob, opts.learn_rate, train_frames);
+  driver.dir = dir;
+  RunEpochs(driver, &objective, nnet);
 }
 
 }  // namespace lipkit

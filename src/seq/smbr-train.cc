@@ -25,11 +25,10 @@ namespace lipkit {
 void SmbrTrainOptions::Register(OptionsItf *opts) {
   opts->Register("acoustic-scale", &acoustic_scale,
                  "Scale on the pseudo log-likelihoods in the sequence posteriors");
-  opts->Register("learn-rate", &learn_rate,
-                 "Learning rate (one step per utterance, gradient summed over "
-                 "its frames)");
-  opts->Register("momentum", &momentum, "Momentum, in [0, 1)");
-  opts->Register("l2-penalty", &l2_penalty, "L2 penalty per frame (weights)");
+  SgdTrainOptions::Register(opts,
+                            "Learning rate (one step per utterance, gradient "
+                            "summed over its frames)",
+                            true);
   opts->Register("xent-regularize", &xent_regularize,
                  "Weight of the frame cross-entropy added to the sMBR loss");
   opts->Register("silence-phones", &silence_phones,
@@ -39,35 +38,23 @@ void SmbrTrainOptions::Register(OptionsItf *opts) {
   opts->Register("prior-floor", &prior_floor,
                  "Pdfs with a prior below this get a log-likelihood of -1e10");
   opts->Register("num-iters", &num_iters, "Number of epochs");
-  opts->Register("length-tolerance", &length_tolerance,
-                 "Allowed difference in frames between features and targets");
-  opts->Register("max-fail-frac", &max_fail_frac,
-                 "Fraction of utterances allowed to fail in a pass");
 }
 
 void SmbrTrainOptions::Validate() const {
+  SgdTrainOptions::Validate();
   if (!(acoustic_scale > 0))
     LK_ERR << "--acoustic-scale must be > 0, got " << acoustic_scale;
-  if (!(learn_rate >= 0)) LK_ERR << "--learn-rate must be >= 0";
-  if (!(momentum >= 0 && momentum < 1))
-    LK_ERR << "--momentum must be in [0, 1), got " << momentum;
-  if (!(l2_penalty >= 0)) LK_ERR << "--l2-penalty must be >= 0";
   if (!(xent_regularize >= 0)) LK_ERR << "--xent-regularize must be >= 0";
   if (!(prior_scale >= 0)) LK_ERR << "--prior-scale must be >= 0";
   if (num_iters < 1) LK_ERR << "--num-iters must be >= 1";
-  if (length_tolerance < 0) LK_ERR << "--length-tolerance must be >= 0";
-  if (!(max_fail_frac >= 0 && max_fail_frac <= 1))
-    LK_ERR << "--max-fail-frac must be in [0, 1]";
 }
 
 std::string SmbrTrainOptions::ToString() const {
   std::ostringstream os;
-  os << "--acoustic-scale=" << acoustic_scale << " --learn-rate=" << learn_rate
-     << " --momentum=" << momentum << " --l2-penalty=" << l2_penalty
-     << " --xent-regularize=" << xent_regularize << " --silence-phones="
-     << silence_phones << " --prior-scale=" << prior_scale
-     << " --num-iters=" << num_iters << " --length-tolerance="
-     << length_tolerance << " --max-fail-frac=" << max_fail_frac;
+  os << "--acoustic-scale=" << acoustic_scale << " "
+     << SgdTrainOptions::ToString() << " --xent-regularize=" << xent_regularize
+     << " --silence-phones=" << silence_phones << " --prior-scale="
+     << prior_scale << " --num-iters=" << num_iters;
   return os.str();
 }
 
@@ -272,21 +259,6 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
 
 namespace {
 
-std::string CurveLine(int32 iter, double lr, const SmbrEpochResult *tr,
-                      const SmbrEpochResult *cv) {
-  std::ostringstream os;
-  os << iter << '\t' << lr << '\t';
-  if (tr) os << 100 * tr->Accuracy() << '\t' << 100 * tr->xent.Accuracy();
-  else os << "-\t-";
-  os << '\t';
-  if (cv) os << 100 * cv->Accuracy() << '\t' << 100 * cv->xent.Accuracy();
-  else os << "-\t-";
-  os << '\t';
-  if (tr) os << static_cast<int64>(tr->FramesPerSecond());
-  else os << '-';
-  return os.str();
-}
-
 void LogEpoch(const char *what, int32 iter, const SmbrEpochResult &r) {
   LK_LOG << "Epoch " << iter << " " << what << ": sMBR objective "
          << 100 * r.Accuracy() << "% (" << r.objective << " of "
@@ -298,77 +270,52 @@ void LogEpoch(const char *what, int32 iter, const SmbrEpochResult &r) {
          << "% in the graph)";
 }
 
+EpochStats SmbrEpochStats(const SmbrEpochResult &r) {
+  EpochStats s;
+  s.loss = -r.Accuracy();
+  s.objective = 100 * r.Accuracy();
+  s.accuracy = 100 * r.xent.Accuracy();
+  s.frames = r.xent.num_frames;
+  s.seconds = r.seconds;
+  return s;
+}
+
 }  // namespace
 
-void TrainSmbr(
-    const std::function<std::unique_ptr<FrameSource>()> &make_train,
-    const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
-    const SmbrTrainOptions &opts, const SmbrSetup &setup,
-    const std::string &dir, Nnet<BaseFloat> *nnet) {
+EpochStats SmbrEpochObjective::Train(int32 iter, double learn_rate,
+                                     int64 expected_frames,
+                                     Nnet<BaseFloat> *nnet) {
+  std::unique_ptr<FrameSource> src = make_train_();
+  const SmbrEpochResult tr = RunSmbrEpoch(src.get(), true, opts_, setup_,
+                                          learn_rate, expected_frames, nnet);
+  LogEpoch("training", iter, tr);
+  return SmbrEpochStats(tr);
+}
+
+EpochStats SmbrEpochObjective::HeldOut(int32 iter, Nnet<BaseFloat> *nnet) {
+  std::unique_ptr<FrameSource> src = make_heldout_();
+  const SmbrEpochResult cv =
+      RunSmbrEpoch(src.get(), false, opts_, setup_, 0.0, 0, nnet);
+  LogEpoch(iter == 0 ? "(initial model) held-out" : "held-out", iter, cv);
+  return SmbrEpochStats(cv);
+}
+
+std::string SmbrEpochObjective::DescribeLoss(double loss) const {
+  std::ostringstream os;
+  os << "sMBR objective " << -100 * loss << "%";
+  return os.str();
+}
+
+void TrainSmbr(const FrameSourceMaker &make_train,
+               const FrameSourceMaker &make_heldout,
+               const SmbrTrainOptions &opts, const SmbrSetup &setup,
+               const std::string &dir, Nnet<BaseFloat> *nnet) {
   opts.Validate();
-  const bool have_cv = static_cast<bool>(make_heldout);
-  const std::string state_file = dir + "/state", curve = dir + "/curve.tsv";
-  // NewbobState's fields serve here too: loss is minus the held-out
-  // objective, best_model the last finished epoch's model.
-  NewbobState st;
-  st.train_frames = setup.train_frames;
-  bool resumed = false;
-  if (!dir.empty()) {
-    MakeDirectories(dir);
-    if (FileExists(state_file)) {
-      st.Read(state_file);
-      nnet->Read(dir + "/" + st.best_model);
-      resumed = true;
-      LK_LOG << "Resuming after epoch " << st.iter << " from " << dir << "/"
-             << st.best_model;
-    }
-  }
-  if (!resumed) {
-    st.learn_rate = opts.learn_rate;
-    SmbrEpochResult cv0;
-    if (have_cv) {
-      std::unique_ptr<FrameSource> cv = make_heldout();
-      cv0 = RunSmbrEpoch(cv.get(), false, opts, setup, 0.0, 0, nnet);
-      st.loss = -cv0.Accuracy();
-      LogEpoch("(initial model) held-out", 0, cv0);
-    }
-    if (!dir.empty()) {
-      st.best_model = "nnet.init";
-      nnet->Write(dir + "/" + st.best_model, true);
-      std::ofstream(curve) << "# epoch\tlearn-rate\ttrain-smbr%\ttrain-acc%\t"
-                              "heldout-smbr%\theldout-acc%\tframes/s\n";
-      AppendLine(curve, CurveLine(0, st.learn_rate, nullptr,
-                                  have_cv ? &cv0 : nullptr));
-      st.Write(state_file);
-    }
-  }
-  while (st.iter < opts.num_iters) {
-    const int32 iter = st.iter + 1;
-    std::unique_ptr<FrameSource> tr_src = make_train();
-    SmbrEpochResult tr = RunSmbrEpoch(tr_src.get(), true, opts, setup,
-                                      st.learn_rate, st.train_frames, nnet);
-    st.train_frames = tr.xent.num_frames;
-    LogEpoch("training", iter, tr);
-    SmbrEpochResult cv;
-    if (have_cv) {
-      std::unique_ptr<FrameSource> cv_src = make_heldout();
-      cv = RunSmbrEpoch(cv_src.get(), false, opts, setup, 0.0, 0, nnet);
-      LogEpoch("held-out", iter, cv);
-      st.loss = -cv.Accuracy();
-    }
-    st.iter = iter;
-    st.best_model = "nnet.iter" + std::to_string(iter);
-    if (!dir.empty()) {
-      nnet->Write(dir + "/" + st.best_model, true);
-      AppendLine(curve, CurveLine(iter, st.learn_rate, &tr,
-                                  have_cv ? &cv : nullptr));
-      st.Write(state_file);
-    }
-  }
-  LK_LOG << "Sequence training finished after " << st.iter << " epochs"
-         << (have_cv ? ", held-out sMBR objective " +
-                           std::to_string(-100 * st.loss) + "%"
-                     : std::string());
+  SmbrEpochObjective objective(make_train, make_heldout, opts, setup);
+  EpochDriverOptions driver =
+      ConstantSchedule(opts.num_iters, opts.learn_rate, setup.train_frames);
+  driver.dir = dir;
+  RunEpochs(driver, &objective, nnet);
 }
 
 }  // namespace lipkit

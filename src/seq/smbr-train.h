@@ -26,14 +26,13 @@
 
 namespace lipkit {
 
-struct SmbrTrainOptions {
+/// Per-utterance sMBR training: the SGD options every trainer shares (the
+/// step is per utterance, on the gradient summed over its frames: far below
+/// cross-entropy's 0.008 per 256-frame minibatch, as Kaldi's nnet1 sequence
+/// training uses 1e-5) and the sequence objective's own.
+struct SmbrTrainOptions : SgdTrainOptions {
+  SmbrTrainOptions() : SgdTrainOptions(1e-5, 0.0, 5) {}
   double acoustic_scale = 0.1;
-  /// Per-utterance SGD step on the gradient summed over its frames; far
-  /// below cross-entropy's 0.008 per 256-frame minibatch, as Kaldi's nnet1
-  /// sequence training uses 1e-5.
-  double learn_rate = 1e-5;
-  double momentum = 0.0;
-  double l2_penalty = 0.0;
   /// Weight of the frame cross-entropy added to the loss (0: none).
   double xent_regularize = 0.0;
   /// Colon-separated phone ids; frames whose reference pdf belongs to one
@@ -42,8 +41,6 @@ struct SmbrTrainOptions {
   double prior_scale = 1.0;
   double prior_floor = 1e-10;
   int32 num_iters = 4;
-  int32 length_tolerance = 5;
-  double max_fail_frac = 0.0;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
@@ -115,14 +112,40 @@ SmbrEpochResult RunSmbrEpoch(FrameSource *source, bool train,
                              const SmbrSetup &setup, double learn_rate,
                              int64 expected_frames, Nnet<BaseFloat> *nnet);
 
+/// sMBR as the epoch driver's objective (nnet/nnet-epoch-driver.h): the
+/// loss it minimises is minus the expected state accuracy (in [0, 1]), the
+/// curve shows the accuracy and the frame accuracy in %.
+class SmbrEpochObjective : public EpochObjective {
+ public:
+  /// `setup` is not owned and must outlive the objective.
+  SmbrEpochObjective(const FrameSourceMaker &make_train,
+                     const FrameSourceMaker &make_heldout,
+                     const SmbrTrainOptions &opts, const SmbrSetup &setup)
+      : make_train_(make_train), make_heldout_(make_heldout), opts_(opts),
+        setup_(setup) {}
+  const char *Name() const override { return "sMBR objective"; }
+  const char *CurveName() const override { return "smbr%"; }
+  bool HasHeldOut() const override { return static_cast<bool>(make_heldout_); }
+  EpochStats Train(int32 iter, double learn_rate, int64 expected_frames,
+                   Nnet<BaseFloat> *nnet) override;
+  EpochStats HeldOut(int32 iter, Nnet<BaseFloat> *nnet) override;
+  std::string DescribeLoss(double loss) const override;
+
+ private:
+  FrameSourceMaker make_train_, make_heldout_;
+  SmbrTrainOptions opts_;
+  const SmbrSetup &setup_;
+};
+
 /// opts.num_iters epochs at a constant learning rate (Kaldi's sequence
 /// training does not halve), each followed by a held-out pass if
-/// `make_heldout` is set.  With a non-empty `dir`: nnet.init, nnet.iter<N>,
+/// `make_heldout` is set: EpochDriver with the constant schedule over
+/// SmbrEpochObjective.  With a non-empty `dir`: nnet.init, nnet.iter<N>,
 /// state and curve.tsv (one line per epoch) go there and a run resumes
 /// after the last finished epoch.  *nnet holds the initial model and
 /// receives the last one.
-void TrainSmbr(const std::function<std::unique_ptr<FrameSource>()> &make_train,
-               const std::function<std::unique_ptr<FrameSource>()> &make_heldout,
+void TrainSmbr(const FrameSourceMaker &make_train,
+               const FrameSourceMaker &make_heldout,
                const SmbrTrainOptions &opts, const SmbrSetup &setup,
                const std::string &dir, Nnet<BaseFloat> *nnet);
 
