@@ -313,10 +313,14 @@ TEST(BscGltf, AnimationWeightsRoundTripThroughNames) {
   }
 }
 
-TEST(BscGltf, EndKeyOnlyWhenTheAudioOutlastsTheFrames) {
+TEST(BscGltf, ClipLastsNFramesOrTheAudio) {
   BlendshapeModel m = QuadModel();
   MatrixF bsc = MatrixF::Zero(7, 3);  // frames at 0 .. 0.1 s
-  EXPECT_EQ(Anim(bsc, BscNames(), m).times.size(), 7u);
+  // Without the audio's duration the clip lasts N / rate = 7 / 60 s, as the
+  // JSON export says: a last key there holds the last frame.
+  GltfAnimation a = Anim(bsc, BscNames(), m);
+  ASSERT_EQ(a.times.size(), 8u);
+  EXPECT_FLOAT_EQ(a.times.back(), 7.0f / 60.0f);
   EXPECT_EQ(Anim(bsc, BscNames(), m, 0.1).times.size(), 7u);
   EXPECT_EQ(Anim(bsc, BscNames(), m, 0.09).times.size(), 7u);  // within a frame
   EXPECT_EQ(Anim(bsc, BscNames(), m, 0.2).times.size(), 8u);

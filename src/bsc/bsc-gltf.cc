@@ -165,8 +165,9 @@ void MakeGltfAnimation(const MatrixF &bsc,
              << "--start-time " << start_time << " is too large";
   }
   bool end_key = false;
-  if (duration > 0) {
-    float end = static_cast<float>(start_time + duration);
+  {
+    const double clip = duration > 0 ? duration : num_frames / frame_rate;
+    float end = static_cast<float>(start_time + clip);
     if (end > times.back()) {
       times.push_back(end);
       end_key = true;

@@ -58,10 +58,13 @@ struct GltfAnimation {
 };
 
 /// Frame t of `bsc` becomes the key at start_time + t / frame_rate; column
-/// j sets shape column_to_shape[j], shapes no column drives stay 0.  With
-/// duration > 0 (the audio's length in seconds from start_time) a last key
-/// at start_time + duration holds the last frame, unless the frames reach
-/// it already.  Throws (the caller names the key) on an empty matrix, a
+/// j sets shape column_to_shape[j], shapes no column drives stay 0.  A clip
+/// of N frames lasts N / frame_rate seconds, as in every export (frame t
+/// holds from t / rate to (t + 1) / rate; the JSON's "duration" is the same
+/// N / rate): a last key at start_time + N / frame_rate holds the last
+/// frame.  With duration > 0 (the audio's length in seconds from
+/// start_time) that last key is at start_time + duration instead, unless the
+/// frames reach it already.  Throws (the caller names the key) on an empty matrix, a
 /// column count other than column_to_shape.size() (naming `names`' source),
 /// a non-finite value (naming the frame and the column's name) or frames
 /// that run more than one frame past `duration`.

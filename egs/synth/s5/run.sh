@@ -30,7 +30,8 @@
 #      ground truth from the phone timings rendered to RGB-D and fitted
 #      (local/make_av_corpus.sh): fitted labels for training
 #   7  regressors: the AM cut at its bottleneck plus a linear head trained
-#      with MAE (nnet-regress), and the same network from a random start
+#      with MAE (nnet-regress), the same network from a random start, and
+#      the AM with its top two layers fine-tuned with the head
 #   8  post-processing scales chosen on the dev subjects
 #      (local/tune_postprocess.sh), evaluation on the test subjects
 #      (local/evaluate.sh): exp/eval/results.md
@@ -237,11 +238,22 @@ if $augment; then
   fi
 fi
 if run_stage 7; then
-  for init in am rand; do
+  # The paper's system (the AM frozen up to its bottleneck, a linear head:
+  # the reference row), the same network from a random start, and beyond the
+  # paper the AM's top two layers (bottleneck and last hidden) fine-tuned
+  # with the head.
+  for init in am rand am_ft; do
     d=exp/regress_$init
-    step 7 "regressor from $([ $init = am ] && echo "the AM $am" || echo "a random start")" "$d/log"
-    steps/train_regressor.sh --random-init "$([ $init = rand ] && echo true || echo false)" \
-      --regress-opts "$reg_opts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
+    case $init in
+      am) what="the AM $am"; opts=(--random-init false) ;;
+      rand) what="a random start"; opts=(--random-init true) ;;
+      am_ft) what="the AM $am, its top two layers fine-tuned"; opts=(--random-init false) ;;
+    esac
+    ropts="$reg_opts"
+    [ "$init" = am_ft ] && ropts="$reg_opts --unfreeze-top=2"
+    step 7 "regressor from $what" "$d/log"
+    steps/train_regressor.sh "${opts[@]}" \
+      --regress-opts "$ropts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
       "$am" "$reg_train" "$reg_labels" data/av/dev exp/av/dev "$d"
   done
 fi
@@ -254,7 +266,7 @@ if run_stage 8; then
   cp exp/tune_pp/best.conf exp/regress_am/postprocess.conf
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
     --postprocess-config exp/tune_pp/best.conf \
-    data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand
+    data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand exp/regress_am_ft
   # Curves and a side-by-side video of one test utterance: prediction | truth.
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"
   bsc-map-names --from-names="$s32" --to-names="$n51" ark:exp/eval/regress_am/pp.ark \

@@ -178,5 +178,13 @@ fi
       echo "Mann-Whitney U on per-utterance ${m%_utt} (raw output), $a vs $b: U/(n1 n2) = $u, two-sided p = $p."
     done
   fi
+  if [ -n "$train_labels" ] && [ "${#systems[@]}" -ge 1 ]; then
+    a="${systems[0]}"
+    awk -F'\t' -v a="$a" '$1 == "mean" { m = $4 } $1 == a { x = $4 } $1 == a "+pp" { y = $4 }
+      END { if (m > 0) printf "Lip vertex error of %s against the mean predictor: %.1f%% lower raw, %.1f%% lower post-processed.\n", a, 100 * (1 - x / m), 100 * (1 - y / m) }' \
+      "$out/results.tsv"
+    p="$(compute-mann-whitney --column=2 "$out/$a/lve_utt.txt" "$out/mean/lve_utt.txt" 2> /dev/null | awk '$1 == "p-value" { print $2 }')"
+    echo "Mann-Whitney U on per-utterance lve, $a vs mean: two-sided p = $p."
+  fi
 } > "$out/results.md"
 cat "$out/results.md"
