@@ -94,8 +94,8 @@ case "$size" in
     real_clips=1 ;;
   quick)
     am_spk=24; am_utts=20; totgauss=1000; mono_iters=40
-    tri_leaves="400 600 800"; tri_gauss="3000 5000 7000"; tri_iters=35
-    nn_opts="--hidden-dim 512 --num-hidden 5 --bottleneck-dim 512 --conv-filters 64 --learn-rate 0.0005 --momentum 0 --max-iters 10"
+    tri_leaves="400 600 800"; tri_gauss="3000 5000 7000"; tri_iters=25
+    nn_opts="--hidden-dim 512 --num-hidden 5 --bottleneck-dim 512 --conv-filters 64 --learn-rate 0.0005 --momentum 0 --max-iters 8"
     av_spk=12; av_utts=25; av_res="--width 320 --height 240"
     reg_opts="--learn-rate=0.005 --min-iters=5 --max-iters=20"; render="--width 240 --height 240"
     real_clips=3 ;;
