@@ -164,6 +164,45 @@ TEST(FaceTracker, RecoversAfterTheFaceIsLost) {
   EXPECT_LE(e.rot_deg, 1.0);
 }
 
+TEST(FaceTracker, FindsAHeadLargerThanTheModelAtItsDistance) {
+  // Landmarks alone place a head 8% larger than the model about 8% (some
+  // 50 mm at 0.6 m) too far away: every ICP pair is then beyond
+  // max_pair_dist and the frame was tracked from the landmarks alone, at
+  // the wrong distance (a subject of the quick recipe was 19 mm off after
+  // personalisation this way).  The depth under the landmarks must fix it.
+  const BlendshapeModel &m = Subject();
+  BlendshapeModel big = m;
+  big.Neutral() *= 1.08f;
+  big.Deltas() *= 1.08f;
+  Camera cam;
+  FaceRenderer renderer(cam);
+  RigidTransform truth;
+  truth.translation = Vec3(10, -5, -600);
+  MatrixF verts;
+  VectorF x = VectorF::Zero(m.NumShapes());
+  PosedMesh(big, x, truth, &verts);
+  renderer.Render(verts, big.Triangles(), MatrixF(), nullptr);
+  SensorNoiseOptions noise;
+  std::mt19937 rng(3);
+  DepthImage depth;
+  renderer.NoisyDepth(noise, &rng, &depth);
+  VectorF uv;
+  ProjectLandmarks(verts, big.Landmarks(), cam, noise.landmark_noise, &rng, &uv);
+  FaceTracker tracker(m, cam, TrackerOptions());
+  FrameResult r = tracker.Track(&depth, &uv);
+  EXPECT_EQ(r.status, FrameStatus::kDepthAndLandmarks);
+  EXPECT_GT(r.num_pairs, 1000);
+  EXPECT_LT(r.depth_rms, 4.0);
+  // The model's tip of the nose lands on the subject's (within the 8% of
+  // the nose's own height that a smaller model cannot match).
+  int32 tip = 0;
+  for (int32 i = 0; i < m.NumVertices(); ++i)
+    if (m.Neutral()(i, 2) > m.Neutral()(tip, 2)) tip = i;
+  Vec3 tip_true(verts(tip, 0), verts(tip, 1), verts(tip, 2));
+  Vec3 tip_fit = r.pose.Apply(Vec3(m.Neutral()(tip, 0), m.Neutral()(tip, 1), m.Neutral()(tip, 2)));
+  EXPECT_LT((tip_fit - tip_true).norm(), 10.0) << tip_fit.transpose() << " / " << tip_true.transpose();
+}
+
 TEST(FaceTracker, RejectsDepthOfTheWrongSize) {
   Camera cam;
   FaceTracker tracker(Subject(), cam, TrackerOptions());

@@ -211,7 +211,7 @@ int32 FaceTracker::ValidLandmarks(const VectorF *uv) const {
   return n;
 }
 
-bool FaceTracker::InitFromLandmarks(const VectorF &uv) {
+bool FaceTracker::InitFromLandmarks(const VectorF &uv, const DepthImage *depth) {
   MatrixF local;
   model_.Evaluate(x_, &local);
   const auto &lm = model_.Landmarks();
@@ -240,6 +240,35 @@ bool FaceTracker::InitFromLandmarks(const VectorF &uv) {
   pose_.translation = cam_.Unproject(uc, vc, d) - mc;
   initialised_ = true;
   SolveRigid(nullptr, &uv, 15);
+  if (depth) {
+    // Landmarks fix the distance only through the face's size, which is
+    // the model's and not the subject's: a head 8% larger than the model
+    // is placed 8% (about 50 mm) too far, beyond max_pair_dist, and ICP
+    // then finds no pairs at all.  The depth under the landmarks fixes it:
+    // slide the face along the viewing ray by the median depth difference.
+    PosedVertices(x_, pose_);
+    std::vector<double> dz;
+    for (std::size_t j = 0; j < lm.size(); ++j) {
+      if (!std::isfinite(uv(2 * j)) || !std::isfinite(uv(2 * j + 1))) continue;
+      int32 iu = static_cast<int32>(std::lround(uv(2 * j)));
+      int32 iv = static_cast<int32>(std::lround(uv(2 * j + 1)));
+      if (iu < 0 || iv < 0 || iu >= cam_.width || iv >= cam_.height) continue;
+      double dd = depth->At(iu, iv) * cam_.depth_scale;
+      if (dd <= 0) continue;
+      dz.push_back(dd + posed_(lm[j], 2));  // data depth minus model depth
+    }
+    if (dz.size() >= 6) {
+      std::nth_element(dz.begin(), dz.begin() + dz.size() / 2, dz.end());
+      double shift = dz[dz.size() / 2];
+      Vec3 t = pose_.translation;
+      if (std::fabs(shift) > 1.0 && t.z() < -1.0) {
+        // Along the ray through the origin of the model: the projection
+        // of the face stays where the landmarks put it.
+        pose_.translation = t * ((-t.z() + shift) / -t.z());
+        SolveRigid(depth, &uv, 15);
+      }
+    }
+  }
   FrameResult r;
   Residuals(nullptr, &uv, &r);
   return r.landmark_rms < 8.0;
@@ -493,7 +522,7 @@ FrameResult FaceTracker::Solve(const DepthImage *depth, const VectorF *uv,
     return lost;
   }
   if (!initialised_) {
-    if (!uv || !InitFromLandmarks(*uv)) {
+    if (!uv || !InitFromLandmarks(*uv, depth)) {
       x_ = x_prev;
       pose_ = pose_prev;
       initialised_ = false;

@@ -95,7 +95,9 @@ class FaceTracker {
   };
   void PosedVertices(const VectorF &x, const RigidTransform &pose);
   void FindPairs(const DepthImage &depth, std::vector<Pair> *pairs);
-  bool InitFromLandmarks(const VectorF &uv);
+  /// Pose of the current x_ from the landmarks; with depth, the distance
+  /// from the depth under them (landmarks alone confuse size and distance).
+  bool InitFromLandmarks(const VectorF &uv, const DepthImage *depth);
   void SolveRigid(const DepthImage *depth, const VectorF *uv, int32 iters);
   void SolveBsc(const DepthImage *depth, const VectorF *uv, const VectorF &x_prev);
   void Residuals(const DepthImage *depth, const VectorF *uv, FrameResult *r);

@@ -238,7 +238,7 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
         if (!have_pose) {
           // First frame (or after a loss): initialise from the landmarks.
           FaceTracker init(*subject, utt.cam, rigid);
-          FrameResult r0 = init.Track(nullptr, &uv);
+          FrameResult r0 = init.Track(&depth, &uv);
           if (r0.status == FrameStatus::kLost) continue;
           pose = r0.pose;
         }
