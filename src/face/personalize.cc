@@ -21,6 +21,8 @@ void PersonalizeOptions::Register(OptionsItf *o) {
               "Pull of each blendshape correction towards zero (the generic shape)");
   o->Register("iterations", &iterations, "Alternations of pose tracking and shape fitting");
   o->Register("frame-stride", &frame_stride, "Use every N-th depth frame");
+  o->Register("fit-scale", &fit_scale,
+              "Estimate the head's scale per axis before the smooth neutral correction");
 }
 
 void PersonalizeOptions::Validate() const {
@@ -207,6 +209,8 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
       LK_ERR << "utterance " << ex[u].key << ": " << utts[u].NumFrames() << " frames but "
              << ex[u].weights.rows() << " rows of expression weights";
   }
+  Vec3 scale = Vec3::Ones();
+  const bool fit_scale = opts.fit_scale;
   TrackerOptions rigid = topts;
   rigid.bsc_iters = 0;  // weights are known: track the pose only
   for (int32 iter = 0; iter < opts.iterations; ++iter) {
@@ -258,9 +262,13 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
     // Stage 1: the neutral, from frames whose weights are all zero.
     // Unknowns: 3 coefficients per basis centre.  The displacement is
     // relative to the current subject, so each iteration refines it.
+    // With `head`, 9 more unknowns that no ridge holds back: the head's
+    // scale per axis about the model's origin (ds, relative) and a rigid
+    // motion of the whole face (w, t; dv = w x v + t), as (*head)(0..8).
     auto solve_field = [&](const std::vector<const Row *> &sel, const std::function<double(int32)> &gain,
-                           double ridge, MatrixF *field /* V x 3 */) {
-      const int32 nu = 3 * nc;
+                           double ridge, MatrixF *field /* V x 3 */,
+                           Eigen::Matrix<double, 9, 1> *head = nullptr) {
+      const int32 nf = 3 * nc, nu = nf + (head ? 9 : 0);
       Eigen::MatrixXd a = Eigen::MatrixXd::Zero(nu, nu);
       Eigen::VectorXd b = Eigen::VectorXd::Zero(nu);
       std::vector<int32> idx;
@@ -275,15 +283,30 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
             idx.push_back(3 * cp.first + d);
             val.push_back(s * cp.second * row->g(d));
           }
+        if (head) {
+          const int32 i = row->vertex;
+          Vec3 v(subject->Neutral()(i, 0), subject->Neutral()(i, 1), subject->Neutral()(i, 2));
+          Vec3 vg = v.cross(row->g);  // g . (w x v) = w . (v x g)
+          for (int d = 0; d < 3; ++d) {
+            idx.push_back(nf + d);
+            val.push_back(fit_scale ? row->g(d) * v(d) : 0.0);
+            idx.push_back(nf + 3 + d);
+            val.push_back(vg(d));
+            idx.push_back(nf + 6 + d);
+            val.push_back(row->g(d));
+          }
+        }
         for (std::size_t p = 0; p < idx.size(); ++p) {
           b(idx[p]) += row->weight * row->r * val[p];
           for (std::size_t q = 0; q < idx.size(); ++q)
             if (idx[q] <= idx[p]) a(idx[p], idx[q]) += row->weight * val[p] * val[q];
         }
       }
-      for (int32 i = 0; i < nu; ++i) a(i, i) += ridge;
+      for (int32 i = 0; i < nf; ++i) a(i, i) += ridge;
+      for (int32 i = nf; i < nu; ++i) a(i, i) += 1e-6 * a(i, i) + 1e-6;
       CholeskySolve(&a, &b);
       const Eigen::VectorXd &coef = b;
+      if (head) *head = b.tail<9>();
       field->setZero(nv, 3);
       for (int32 i = 0; i < nv; ++i) {
         double s = gain(i);
@@ -299,12 +322,38 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
     for (const Row &row : rows)
       if (row.x.squaredNorm() == 0) neutral_rows.push_back(&row);
     if (!neutral_rows.empty()) {
+      // The neutral: a smooth field, and with it the head's size and a
+      // rigid motion.  Heads differ by some 5% per axis, up to 6 mm at the
+      // rim of the face and the chin and smoothly across all of it; a
+      // ridge-bound field alone followed only part of that, and the rest
+      // went into the expression deltas and, when tracking, into the BSCs.
+      // The rigid part is not the face's shape but the poses' (the data
+      // fix a face only up to its pose), so it is not added to the model:
+      // the model keeps its frame, and the poses take the motion.
       MatrixF d0;
-      solve_field(neutral_rows, [](int32) { return 1.0; }, opts.neutral_ridge, &d0);
-      subject->Neutral() += d0;
-      // Rows were linearised at the old neutral: shift their targets.
-      for (Row &row : rows)
-        row.r -= row.g.dot(Eigen::Vector3d(d0(row.vertex, 0), d0(row.vertex, 1), d0(row.vertex, 2)));
+      Eigen::Matrix<double, 9, 1> hd;
+      solve_field(neutral_rows, [](int32) { return 1.0; }, opts.neutral_ridge, &d0, &hd);
+      Vec3 ds = hd.head<3>(), w = hd.segment<3>(3), t = hd.tail<3>();
+      for (int d = 0; d < 3; ++d) ds(d) = std::min(0.3, std::max(-0.3, ds(d)));
+      // Rows were linearised at the old model: shift their targets by the
+      // change of the vertex as its frame posed it.
+      for (Row &row : rows) {
+        const int32 i = row.vertex;
+        Vec3 v(subject->Neutral()(i, 0), subject->Neutral()(i, 1), subject->Neutral()(i, 2));
+        for (int32 k = 0; k < ns; ++k)
+          if (row.x(k) != 0)
+            for (int d = 0; d < 3; ++d) v(d) += row.x(k) * subject->Deltas()(3 * i + d, k);
+        Vec3 dv = ds.cwiseProduct(v) + w.cross(v) + t + Vec3(d0(i, 0), d0(i, 1), d0(i, 2));
+        row.r -= row.g.dot(dv);
+      }
+      for (int32 i = 0; i < nv; ++i)
+        for (int d = 0; d < 3; ++d) {
+          subject->Neutral()(i, d) =
+              static_cast<float>(subject->Neutral()(i, d) * (1 + ds(d)) + d0(i, d));
+          for (int32 k = 0; k < ns; ++k)
+            subject->Deltas()(3 * i + d, k) *= static_cast<float>(1 + ds(d));
+        }
+      scale = scale.cwiseProduct(Vec3::Ones() + ds);
     } else {
       LK_WARN << "no neutral frames (all-zero weights) among the examples; the neutral "
                  "stays generic";
@@ -341,7 +390,7 @@ void PersonalizeModel(const BlendshapeModel &generic, const std::vector<Expressi
     }
     LK_LOG << "personalisation iteration " << iter + 1 << ": " << rows.size()
            << " observations, " << neutral_rows.size() << " of the neutral, " << used.size()
-           << " shapes adapted";
+           << " shapes adapted; head scale " << scale.transpose();
   }
   subject->Check();
 }

@@ -27,10 +27,11 @@ namespace lipkit {
 
 struct PersonalizeOptions {
   float rbf_spacing = 15.0f;    ///< mm between basis centres
-  float neutral_ridge = 100.0f; ///< weight of ||coefficients||^2, neutral
+  float neutral_ridge = 10.0f;  ///< weight of ||coefficients||^2, neutral
   float delta_ridge = 100.0f; ///< same for each blendshape correction
   int32 iterations = 3;         ///< pose / shape alternations
   int32 frame_stride = 2;       ///< use every N-th depth frame
+  bool fit_scale = true;        ///< a scale per axis first, then the smooth field
   void Register(OptionsItf *opts);
   void Validate() const;
 };
