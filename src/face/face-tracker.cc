@@ -29,6 +29,8 @@ void TrackerOptions::Register(OptionsItf *o) {
   o->Register("depth-weight", &depth_weight, "w_d: weight of the point-to-plane term, per mm^2");
   o->Register("landmark-weight", &landmark_weight, "w_l: weight of the 2D landmark term, per px^2");
   o->Register("l1-weight", &l1_weight, "w_r: weight of the L1 term on the BSCs");
+  o->Register("l1-pair-scale", &l1_pair_scale,
+              "Factor on the L1 weight of each half of a Left/Right pair of shapes");
   o->Register("temporal-weight", &temporal_weight,
               "Weight of ||x - x_prev||^2 on frames with depth");
   o->Register("temporal-weight-no-depth", &temporal_weight_no_depth,
@@ -45,7 +47,7 @@ void TrackerOptions::Validate() const {
     LK_ERR << "pair rejection options out of range: " << ToString();
   if (depth_weight < 0 || landmark_weight < 0 || l1_weight < 0 || temporal_weight < 0 ||
       temporal_weight_no_depth < 0 ||
-      depth_weight + landmark_weight <= 0)
+      depth_weight + landmark_weight <= 0 || l1_pair_scale < 0)
     LK_ERR << "weights must be >= 0 and w_d + w_l > 0: " << ToString();
 }
 
@@ -57,6 +59,7 @@ std::string TrackerOptions::ToString() const {
      << " normal-radius=" << normal_radius << " visibility-cell=" << visibility_cell
      << " depth-weight=" << depth_weight
      << " landmark-weight=" << landmark_weight << " l1-weight=" << l1_weight
+     << " l1-pair-scale=" << l1_pair_scale
      << " temporal-weight=" << temporal_weight
      << " temporal-weight-no-depth=" << temporal_weight_no_depth
      << " min-pairs=" << min_pairs;
@@ -114,6 +117,18 @@ FaceTracker::FaceTracker(const BlendshapeModel &model, const Camera &cam,
   int32 nv = model.NumVertices();
   int32 stride = std::max(1, (nv + opts_.max_points - 1) / opts_.max_points);
   for (int32 i = 0; i < nv; i += stride) sample_.push_back(i);
+  const auto &names = model.Names();
+  half_l1_.assign(model.NumShapes(), 0.5 * opts_.l1_weight);
+  for (int32 k = 0; k < model.NumShapes(); ++k) {
+    const std::string &nk = names[k];
+    std::string other;
+    if (nk.size() > 4 && nk.compare(nk.size() - 4, 4, "Left") == 0)
+      other = nk.substr(0, nk.size() - 4) + "Right";
+    else if (nk.size() > 5 && nk.compare(nk.size() - 5, 5, "Right") == 0)
+      other = nk.substr(0, nk.size() - 5) + "Left";
+    if (!other.empty() && std::find(names.begin(), names.end(), other) != names.end())
+      half_l1_[k] *= opts_.l1_pair_scale;
+  }
   Reset();
 }
 
@@ -414,7 +429,6 @@ void FaceTracker::SolveBsc(const DepthImage *depth, const VectorF *uv,
     // (linear, since x >= 0) L1 term: minimising over x_k alone gives
     //   x_k = clamp(-(g_k + sum_{j != k} A_kj x_j + w_r / 2) / A_kk, 0, 1).
     Eigen::VectorXd x = x_.cast<double>();
-    const double half_l1 = 0.5 * opts_.l1_weight;
     for (int32 sweep = 0; sweep < opts_.gs_sweeps; ++sweep) {
       double change = 0;
       for (int32 k = 0; k < ns; ++k) {
@@ -427,7 +441,7 @@ void FaceTracker::SolveBsc(const DepthImage *depth, const VectorF *uv,
           const double *ak = a.data() + static_cast<std::size_t>(k) * ns;  // column k
           double rest = g(k) - akk * x(k);
           for (int32 j = 0; j < ns; ++j) rest += ak[j] * x(j);
-          xk = std::min(1.0, std::max(0.0, -(rest + half_l1) / akk));
+          xk = std::min(1.0, std::max(0.0, -(rest + half_l1_[k]) / akk));
         }
         change = std::max(change, std::fabs(xk - x(k)));
         x(k) = xk;

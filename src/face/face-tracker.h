@@ -39,6 +39,10 @@ struct TrackerOptions {
   float depth_weight = 1.0f;     ///< w_d, per mm^2
   float landmark_weight = 1.0f;  ///< w_l, per px^2
   float l1_weight = 20.0f;       ///< w_r
+  /// Factor on w_r for each half of a Left/Right pair (mouthPressLeft and
+  /// mouthPressRight): a symmetric motion split into two shapes should cost
+  /// what one shape of the same size costs, not twice as much.
+  float l1_pair_scale = 0.5f;
   /// Weight of ||x - x_prev||^2 on frames with depth, and on frames with
   /// landmarks only, where it keeps the shapes that landmarks cannot see
   /// at their last depth-based values instead of letting L1 zero them.
@@ -122,6 +126,7 @@ class FaceTracker {
   bool initialised_ = false;
   bool fix_pose_ = false;
   std::vector<Pair> pairs_;
+  std::vector<double> half_l1_;  // per shape
 };
 
 /// Loads the depth frame of frame t; returns false when the frame has none
