@@ -80,6 +80,12 @@ data="$(cd "$data" && pwd)"
 awk '{ print $1 }' "$data/spk2utt" > "$out/subject_list"
 num_subjects="$(wc -l < "$out/subject_list")"
 fx="$(awk -v w="$width" 'BEGIN { printf "%.2f", w * 525.0 / 640.0 }')"
+# The tracker's windows are in pixels, their defaults (a 6 px self-occlusion
+# cell, a 4 px plane-fit radius) sized for 640 x 480; at 320 x 240 they
+# covered twice as much face (14 mm cells hid lip vertices behind the nose
+# and chin).  Scale them with the width, so they cover the same millimetres.
+track_opts="$(awk -v w="$width" 'BEGIN { c = int(6 * w / 640 + 0.5); r = int(4 * w / 640 + 0.5);
+  if (c < 1) c = 1; if (r < 1) r = 1; printf "--visibility-cell=%d --normal-radius=%d", c, r }')"
 
 # One subject's whole chain; run as a job, so it is a script of its own.
 job="$out/subject_job.sh"
@@ -101,7 +107,7 @@ bsc-synth-trajectory --seed="\$s" --max-rotation=10 --prefix="\$spk-pers" \\
   ark:"\$d/pers_bsc.ark" ark:"\$d/pers_pose.ark"
 bsc-synth-rgbd --seed="\$s" --width=$width --height=$height --fx=$fx --fy=$fx --write-color=false \\
   "\$d/true.mdl" ark:"\$d/pers_bsc.ark" ark:"\$d/pers_pose.ark" "\$d/pers"
-bsc-personalize --true-model="\$d/true.mdl" "$generic" ark,t:"\$d/pers/rgbd.list" \\
+bsc-personalize $track_opts --true-model="\$d/true.mdl" "$generic" ark,t:"\$d/pers/rgbd.list" \\
   ark:"\$d/pers_bsc.ark" "\$d/personal.mdl"
 # Utterances: ground truth from the phone timings, a speaking style per subject.
 awk -v s="\$spk" '\$2 == s { print \$1 }' "$data/utt2spk" > "\$d/utts"
@@ -114,7 +120,7 @@ bsc-synth-rgbd --seed="\$s" --width=$width --height=$height --fx=$fx --fy=$fx --
   "\$d/true.mdl" ark:"\$d/bsc_true.ark" ark:"\$d/pose_true.ark" "\$d/rgbd"
 # An utterance whose face is lost is left out (warned about in the log);
 # the set then has fewer labels than utterances.
-bsc-fit-rgbd "\$d/personal.mdl" ark,t:"\$d/rgbd/rgbd.list" ark:"\$d/bsc_fit.ark" ark:"\$d/pose_fit.ark" ||
+bsc-fit-rgbd $track_opts "\$d/personal.mdl" ark,t:"\$d/rgbd/rgbd.list" ark:"\$d/bsc_fit.ark" ark:"\$d/pose_fit.ark" ||
   [ -s "\$d/bsc_fit.ark" ]
 bsc-eval-fit ark:"\$d/bsc_true.ark" ark:"\$d/bsc_fit.ark" ark:"\$d/pose_true.ark" ark:"\$d/pose_fit.ark" \\
   > "\$d/fit_eval.txt"
