@@ -99,4 +99,44 @@ void AccumulateFitErrors(const MatrixF &bsc_true, const MatrixF &bsc_est,
   }
 }
 
+void OffsetFreePoseErrors(const std::vector<MatrixF> &pose_true,
+                          const std::vector<MatrixF> &pose_est, double *rot_deg,
+                          double *trans_mm) {
+  if (pose_true.size() != pose_est.size())
+    LK_ERR << pose_true.size() << " true pose matrices but " << pose_est.size() << " estimates";
+  auto pose_at = [](const MatrixF &m, int32 t) {
+    double v[6];
+    for (int d = 0; d < 6; ++d) v[d] = m(t, d);
+    return RigidTransform::FromVector(v);
+  };
+  // D_t = true_t^-1 est_t: R_t^T R_e and R_t^T (t_e - t_t); averaged.
+  Vec3 w = Vec3::Zero(), tr = Vec3::Zero();
+  int64 n = 0;
+  for (std::size_t u = 0; u < pose_true.size(); ++u) {
+    const MatrixF &a = pose_true[u], &b = pose_est[u];
+    if (a.rows() != b.rows() || a.cols() != 6 || b.cols() != 6)
+      LK_ERR << "pose matrices must both be T x 6, got " << a.rows() << " x " << a.cols()
+             << " and " << b.rows() << " x " << b.cols();
+    for (int32 t = 0; t < a.rows(); ++t) {
+      RigidTransform ta = pose_at(a, t), tb = pose_at(b, t);
+      w += VectorFromRotation(ta.rotation.transpose() * tb.rotation);
+      tr += ta.rotation.transpose() * (tb.translation - ta.translation);
+      ++n;
+    }
+  }
+  *rot_deg = *trans_mm = 0;
+  if (n == 0) return;
+  const Mat3 rd = RotationFromVector(w / n);
+  const Vec3 td = tr / n;
+  double sr = 0, st = 0;
+  for (std::size_t u = 0; u < pose_true.size(); ++u)
+    for (int32 t = 0; t < pose_true[u].rows(); ++t) {
+      RigidTransform ta = pose_at(pose_true[u], t), tb = pose_at(pose_est[u], t);
+      sr += RotationAngleBetween(ta.rotation * rd, tb.rotation) * 180.0 / M_PI;
+      st += (ta.rotation * td + ta.translation - tb.translation).norm();
+    }
+  *rot_deg = sr / n;
+  *trans_mm = st / n;
+}
+
 }  // namespace lipkit

@@ -46,6 +46,14 @@ void AccumulateFitErrors(const MatrixF &bsc_true, const MatrixF &bsc_est,
                          const MatrixF &pose_true, const MatrixF &pose_est,
                          FitErrors *errors);
 
+/// Mean pose errors (degrees, mm) once one constant rigid offset D in the
+/// model's frame is taken out (est ~ true * D, D the mean of true^-1 * est):
+/// a personalised model is fixed by the data only up to such an offset of
+/// its frame, which every fitted pose then carries.  Poses are T x 6.
+void OffsetFreePoseErrors(const std::vector<MatrixF> &pose_true,
+                          const std::vector<MatrixF> &pose_est, double *rot_deg,
+                          double *trans_mm);
+
 }  // namespace lipkit
 
 #endif  // LIPKIT_FACE_RGBD_FIT_H_
