@@ -2,9 +2,10 @@
 // point-to-plane constraints, then the blendshape coefficients (BSCs) that
 // minimise
 //     w_d sum_i (n_i . (v_i(x) - vbar_i))^2 + w_l sum_j ||pi(v_j(x)) - u_j||^2
-//     + w_r ||x||_1,   0 <= x <= 1,
+//     + w_r sum_k s_k x_k,   0 <= x <= 1,
 // where vbar_i is the depth-map point that vertex i projects to, n_i the
-// depth map's normal there, u_j the detected 2D landmarks.  The problem is
+// depth map's normal there, u_j the detected 2D landmarks, and s_k = 1, or
+// l1_pair_scale for each half of a Left/Right pair of shapes.  The problem is
 // linearised about the current x (Gauss-Newton) and each linear problem is
 // solved by Gauss-Seidel sweeps on its normal equations; with x >= 0 the L1
 // term is linear, so each coordinate step is a clamped 1-D solve.

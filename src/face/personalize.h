@@ -8,8 +8,10 @@
 // every frame tracked (rigid ICP and landmarks, expression weights known),
 // the fields are fitted by regularised least squares to the depth maps
 // (point-to-plane) and the 2D landmarks: first the neutral from the
-// frames whose weights are all zero, then each shape from the frames that
-// use it.  The ridge term pulls each field to zero, i.e. the result
+// frames whose weights are all zero, together with the head's scale per
+// axis (applied to the deltas too) and a rigid motion (left to the poses,
+// so that the model keeps the generic model's frame), then each shape from
+// the frames that use it.  The ridge term pulls each field to zero, i.e. the result
 // towards the generic model (deformation transfer).  Poses and fields are
 // re-estimated in turn.
 //
