@@ -82,8 +82,9 @@ num_subjects="$(wc -l < "$out/subject_list")"
 fx="$(awk -v w="$width" 'BEGIN { printf "%.2f", w * 525.0 / 640.0 }')"
 # The tracker's windows are in pixels, their defaults (a 6 px self-occlusion
 # cell, a 4 px plane-fit radius) sized for 640 x 480; at 320 x 240 they
-# covered twice as much face (14 mm cells hid lip vertices behind the nose
-# and chin).  Scale them with the width, so they cover the same millimetres
+# covered twice as much face (14 mm cells, in which vertices near a nearer
+# one were taken as hidden: 890 depth pairs a frame where 3 px cells give
+# 1570).  Scale them with the width, so they cover the same millimetres
 # (the plane fit at least 2 px: at 1 px, 9 pixels, a hole or two fails it;
 # at 160 x 120 that left 545 depth pairs a frame where 2 px give 632).
 track_opts="$(awk -v w="$width" 'BEGIN { c = int(6 * w / 640 + 0.5); r = int(4 * w / 640 + 0.5);
