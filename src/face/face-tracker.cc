@@ -29,6 +29,8 @@ void TrackerOptions::Register(OptionsItf *o) {
   o->Register("depth-weight", &depth_weight, "w_d: weight of the point-to-plane term, per mm^2");
   o->Register("landmark-weight", &landmark_weight, "w_l: weight of the 2D landmark term, per px^2");
   o->Register("l1-weight", &l1_weight, "w_r: weight of the L1 term on the BSCs");
+  o->Register("l1-pair-scale", &l1_pair_scale,
+              "Factor on the L1 weight of each half of a Left/Right pair of shapes");
   o->Register("temporal-weight", &temporal_weight,
               "Weight of ||x - x_prev||^2 on frames with depth");
   o->Register("temporal-weight-no-depth", &temporal_weight_no_depth,
@@ -45,7 +47,7 @@ void TrackerOptions::Validate() const {
     LK_ERR << "pair rejection options out of range: " << ToString();
   if (depth_weight < 0 || landmark_weight < 0 || l1_weight < 0 || temporal_weight < 0 ||
       temporal_weight_no_depth < 0 ||
-      depth_weight + landmark_weight <= 0)
+      depth_weight + landmark_weight <= 0 || l1_pair_scale < 0)
     LK_ERR << "weights must be >= 0 and w_d + w_l > 0: " << ToString();
 }
 
@@ -57,6 +59,7 @@ std::string TrackerOptions::ToString() const {
      << " normal-radius=" << normal_radius << " visibility-cell=" << visibility_cell
      << " depth-weight=" << depth_weight
      << " landmark-weight=" << landmark_weight << " l1-weight=" << l1_weight
+     << " l1-pair-scale=" << l1_pair_scale
      << " temporal-weight=" << temporal_weight
      << " temporal-weight-no-depth=" << temporal_weight_no_depth
      << " min-pairs=" << min_pairs;
@@ -114,6 +117,18 @@ FaceTracker::FaceTracker(const BlendshapeModel &model, const Camera &cam,
   int32 nv = model.NumVertices();
   int32 stride = std::max(1, (nv + opts_.max_points - 1) / opts_.max_points);
   for (int32 i = 0; i < nv; i += stride) sample_.push_back(i);
+  const auto &names = model.Names();
+  half_l1_.assign(model.NumShapes(), 0.5 * opts_.l1_weight);
+  for (int32 k = 0; k < model.NumShapes(); ++k) {
+    const std::string &nk = names[k];
+    std::string other;
+    if (nk.size() > 4 && nk.compare(nk.size() - 4, 4, "Left") == 0)
+      other = nk.substr(0, nk.size() - 4) + "Right";
+    else if (nk.size() > 5 && nk.compare(nk.size() - 5, 5, "Right") == 0)
+      other = nk.substr(0, nk.size() - 5) + "Left";
+    if (!other.empty() && std::find(names.begin(), names.end(), other) != names.end())
+      half_l1_[k] *= opts_.l1_pair_scale;
+  }
   Reset();
 }
 
@@ -211,7 +226,7 @@ int32 FaceTracker::ValidLandmarks(const VectorF *uv) const {
   return n;
 }
 
-bool FaceTracker::InitFromLandmarks(const VectorF &uv) {
+bool FaceTracker::InitFromLandmarks(const VectorF &uv, const DepthImage *depth) {
   MatrixF local;
   model_.Evaluate(x_, &local);
   const auto &lm = model_.Landmarks();
@@ -240,6 +255,35 @@ bool FaceTracker::InitFromLandmarks(const VectorF &uv) {
   pose_.translation = cam_.Unproject(uc, vc, d) - mc;
   initialised_ = true;
   SolveRigid(nullptr, &uv, 15);
+  if (depth) {
+    // Landmarks fix the distance only through the face's size, which is
+    // the model's and not the subject's: a head 8% larger than the model
+    // is placed 8% (about 50 mm) too far, beyond max_pair_dist, and ICP
+    // then finds no pairs at all.  The depth under the landmarks fixes it:
+    // slide the face along the viewing ray by the median depth difference.
+    PosedVertices(x_, pose_);
+    std::vector<double> dz;
+    for (std::size_t j = 0; j < lm.size(); ++j) {
+      if (!std::isfinite(uv(2 * j)) || !std::isfinite(uv(2 * j + 1))) continue;
+      int32 iu = static_cast<int32>(std::lround(uv(2 * j)));
+      int32 iv = static_cast<int32>(std::lround(uv(2 * j + 1)));
+      if (iu < 0 || iv < 0 || iu >= cam_.width || iv >= cam_.height) continue;
+      double dd = depth->At(iu, iv) * cam_.depth_scale;
+      if (dd <= 0) continue;
+      dz.push_back(dd + posed_(lm[j], 2));  // data depth minus model depth
+    }
+    if (dz.size() >= 6) {
+      std::nth_element(dz.begin(), dz.begin() + dz.size() / 2, dz.end());
+      double shift = dz[dz.size() / 2];
+      Vec3 t = pose_.translation;
+      if (std::fabs(shift) > 1.0 && t.z() < -1.0) {
+        // Along the ray through the origin of the model: the projection
+        // of the face stays where the landmarks put it.
+        pose_.translation = t * ((-t.z() + shift) / -t.z());
+        SolveRigid(depth, &uv, 15);
+      }
+    }
+  }
   FrameResult r;
   Residuals(nullptr, &uv, &r);
   return r.landmark_rms < 8.0;
@@ -385,7 +429,6 @@ void FaceTracker::SolveBsc(const DepthImage *depth, const VectorF *uv,
     // (linear, since x >= 0) L1 term: minimising over x_k alone gives
     //   x_k = clamp(-(g_k + sum_{j != k} A_kj x_j + w_r / 2) / A_kk, 0, 1).
     Eigen::VectorXd x = x_.cast<double>();
-    const double half_l1 = 0.5 * opts_.l1_weight;
     for (int32 sweep = 0; sweep < opts_.gs_sweeps; ++sweep) {
       double change = 0;
       for (int32 k = 0; k < ns; ++k) {
@@ -398,7 +441,7 @@ void FaceTracker::SolveBsc(const DepthImage *depth, const VectorF *uv,
           const double *ak = a.data() + static_cast<std::size_t>(k) * ns;  // column k
           double rest = g(k) - akk * x(k);
           for (int32 j = 0; j < ns; ++j) rest += ak[j] * x(j);
-          xk = std::min(1.0, std::max(0.0, -(rest + half_l1) / akk));
+          xk = std::min(1.0, std::max(0.0, -(rest + half_l1_[k]) / akk));
         }
         change = std::max(change, std::fabs(xk - x(k)));
         x(k) = xk;
@@ -493,7 +536,7 @@ FrameResult FaceTracker::Solve(const DepthImage *depth, const VectorF *uv,
     return lost;
   }
   if (!initialised_) {
-    if (!uv || !InitFromLandmarks(*uv)) {
+    if (!uv || !InitFromLandmarks(*uv, depth)) {
       x_ = x_prev;
       pose_ = pose_prev;
       initialised_ = false;

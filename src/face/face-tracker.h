@@ -2,9 +2,10 @@
 // point-to-plane constraints, then the blendshape coefficients (BSCs) that
 // minimise
 //     w_d sum_i (n_i . (v_i(x) - vbar_i))^2 + w_l sum_j ||pi(v_j(x)) - u_j||^2
-//     + w_r ||x||_1,   0 <= x <= 1,
+//     + w_r sum_k s_k x_k,   0 <= x <= 1,
 // where vbar_i is the depth-map point that vertex i projects to, n_i the
-// depth map's normal there, u_j the detected 2D landmarks.  The problem is
+// depth map's normal there, u_j the detected 2D landmarks, and s_k = 1, or
+// l1_pair_scale for each half of a Left/Right pair of shapes.  The problem is
 // linearised about the current x (Gauss-Newton) and each linear problem is
 // solved by Gauss-Seidel sweeps on its normal equations; with x >= 0 the L1
 // term is linear, so each coordinate step is a clamped 1-D solve.
@@ -39,6 +40,10 @@ struct TrackerOptions {
   float depth_weight = 1.0f;     ///< w_d, per mm^2
   float landmark_weight = 1.0f;  ///< w_l, per px^2
   float l1_weight = 20.0f;       ///< w_r
+  /// Factor on w_r for each half of a Left/Right pair (mouthPressLeft and
+  /// mouthPressRight): a symmetric motion split into two shapes should cost
+  /// what one shape of the same size costs, not twice as much.
+  float l1_pair_scale = 0.5f;
   /// Weight of ||x - x_prev||^2 on frames with depth, and on frames with
   /// landmarks only, where it keeps the shapes that landmarks cannot see
   /// at their last depth-based values instead of letting L1 zero them.
@@ -95,7 +100,9 @@ class FaceTracker {
   };
   void PosedVertices(const VectorF &x, const RigidTransform &pose);
   void FindPairs(const DepthImage &depth, std::vector<Pair> *pairs);
-  bool InitFromLandmarks(const VectorF &uv);
+  /// Pose of the current x_ from the landmarks; with depth, the distance
+  /// from the depth under them (landmarks alone confuse size and distance).
+  bool InitFromLandmarks(const VectorF &uv, const DepthImage *depth);
   void SolveRigid(const DepthImage *depth, const VectorF *uv, int32 iters);
   void SolveBsc(const DepthImage *depth, const VectorF *uv, const VectorF &x_prev);
   void Residuals(const DepthImage *depth, const VectorF *uv, FrameResult *r);
@@ -120,6 +127,7 @@ class FaceTracker {
   bool initialised_ = false;
   bool fix_pose_ = false;
   std::vector<Pair> pairs_;
+  std::vector<double> half_l1_;  // per shape
 };
 
 /// Loads the depth frame of frame t; returns false when the frame has none
