@@ -133,7 +133,21 @@ EOF
 chmod +x "$job"
 echo "make_av_corpus.sh: $num_subjects subjects of $data, logs in $out/log/subject.*.log" >&2
 start="$(date +%s)"
+# A line every 30 s while the subjects are fitted: how many are done, the
+# rate and the time left (the jobs write fit_eval.txt when they finish).
+rm -f "$out"/subjects/*/fit_eval.txt
+(
+  while sleep 30; do
+    done_n="$(find "$out/subjects" -name fit_eval.txt 2> /dev/null | wc -l)"
+    el=$(( $(date +%s) - start ))
+    if [ "$done_n" -gt 0 ]; then left=" about $(( el * (num_subjects - done_n) / done_n )) s left"; else left=""; fi
+    echo "make_av_corpus.sh: $done_n of $num_subjects subjects fitted after $el s;$left" >&2
+  done
+) &
+monitor=$!
+trap 'kill "$monitor" 2> /dev/null || true' EXIT
 $cmd --max-jobs-run "$nj" JOB=1:"$num_subjects" "$out/log/subject.JOB.log" "$job" JOB
+kill "$monitor" 2> /dev/null || true
 
 # The set's archives, in subject order.
 for a in bsc_true pose_true bsc_fit pose_fit; do
