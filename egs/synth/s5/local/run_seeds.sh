@@ -1,45 +1,57 @@
 #!/usr/bin/env bash
 # local/run_seeds.sh: the whole recipe once per seed (new voices, sentences,
-# faces and network initialisations each time), each run's directories kept
-# under <runs-dir>/seed<N>/, and one table of the mean and standard deviation
-# over the seeds of every figure of exp/eval/results.tsv and
-# exp/animate/real.tsv: one seed is noise.
+# faces and network initialisations each time), each in its own mirror of
+# the tree under <runs-dir>/seed<N>/ (links to the programs and scripts; its
+# data/ and exp/ are its own, so tables that name their files by absolute
+# path stay valid and a stage can be rerun there), and one table of the mean
+# and standard deviation over the seeds of every figure of
+# exp/eval/results.tsv and exp/animate/real.tsv: one seed is noise.
 set -euo pipefail
 seeds="1 2 3"
 size=quick
 runs=runs
 usage="Usage: local/run_seeds.sh [--seeds 'N...'] [--size S] [--runs DIR] [-- run.sh options]
-Writes <runs>/seed<N>/{data,exp,corpus,corpus_av,feats}, <runs>/seed<N>.log
-and <runs>/results.md (mean +- standard deviation over the seeds).
+Writes <runs>/seed<N>/lipkit/egs/synth/s5/{data,exp,...} (rerun a stage with
+cd there && ./run.sh --seed N --stage K), <runs>/seed<N>.log and
+<runs>/results.md (mean +- standard deviation over the seeds).
 e.g.: local/run_seeds.sh --seeds '1 2 3' --size quick"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
 [ "${1:-}" = "--" ] && shift
-cd "$here/.."
+s5="$(cd "$here/.." && pwd)"
+root="$(cd "$s5/../../.." && pwd)"
+cd "$s5"
 export LC_ALL=C
 err() { echo "run_seeds.sh: $*" >&2; exit 1; }
 mkdir -p "$runs"
+runs="$(cd "$runs" && pwd)"
+# <runs>/seed<N>/lipkit: the layout run.sh expects, by links.
+mirror() {
+  local m="$runs/seed$1/lipkit"
+  mkdir -p "$m/egs/synth/s5"
+  for d in bin conf models utils; do ln -sfn "$root/$d" "$m/$d"; done
+  ln -sfn "$root/egs/steps" "$m/egs/steps"
+  for f in local conf run.sh path.sh cmd.sh; do ln -sfn "$s5/$f" "$m/egs/synth/s5/$f"; done
+  ln -sfn ../../steps "$m/egs/synth/s5/steps"
+  ln -sfn ../../../utils "$m/egs/synth/s5/utils"
+  echo "$m/egs/synth/s5"
+}
 for s in $seeds; do
   [[ "$s" =~ ^[0-9]+$ ]] || err "seeds are numbers, got '$s'"
-  if [ -s "$runs/seed$s/exp/eval/results.tsv" ]; then
-    echo "run_seeds.sh: seed $s already done ($runs/seed$s)" >&2; continue
+  d="$(mirror "$s")"
+  if [ -s "$d/exp/eval/results.tsv" ]; then
+    echo "run_seeds.sh: seed $s already done ($d)" >&2; continue
   fi
-  for d in data exp corpus corpus_av feats; do
-    [ -e "$d" ] && err "$d/ exists: move it away first (run.sh writes there)"
-  done
-  echo "run_seeds.sh: seed $s, --size $size; log in $runs/seed$s.log" >&2
+  echo "run_seeds.sh: seed $s, --size $size, in $d; log in $runs/seed$s.log" >&2
   start=$(date +%s)
-  ./run.sh --size "$size" --seed "$s" "$@" > "$runs/seed$s.log" 2>&1 ||
-    { mkdir -p "$runs/seed$s.failed"; mv data exp corpus corpus_av feats "$runs/seed$s.failed/" 2> /dev/null || true
-      err "seed $s failed (see $runs/seed$s.log)"; }
-  mkdir -p "$runs/seed$s"
-  mv data exp corpus corpus_av feats "$runs/seed$s/"
+  ( cd "$d" && ./run.sh --size "$size" --seed "$s" "$@" ) > "$runs/seed$s.log" 2>&1 ||
+    err "seed $s failed (see $runs/seed$s.log)"
   echo "run_seeds.sh: seed $s done in $(( $(date +%s) - start )) s" >&2
 done
 # Mean and standard deviation (n - 1) of each column, per system.
 summarise() {  # <tsv-name> <key-columns>
   local f="$1" k="$2"
-  for s in $seeds; do cat "$runs/seed$s/exp/$f"; done | awk -F'\t' -v k="$k" -v n="$(echo $seeds | wc -w)" '
+  for s in $seeds; do cat "$runs/seed$s/lipkit/egs/synth/s5/exp/$f"; done | awk -F'\t' -v k="$k" -v n="$(echo $seeds | wc -w)" '
     FNR == 1 && !h { h = $0; nc = NF; for (i = 1; i <= NF; i++) name[i] = $i; next }
     $0 == h { next }
     { key = $1; for (i = 2; i <= k; i++) key = key "\t" $i
