@@ -91,7 +91,8 @@ std::vector<TimeInterval> VadPauses(const VectorF &voiced, double frame_rate) {
 }
 
 double LipEvaluator::Add(const MatrixF &ref, const MatrixF &pred,
-                         const std::vector<PhoneSegment> *phones, const VectorF *voiced) {
+                         const std::vector<PhoneSegment> *phones, const VectorF *voiced,
+                         VectorF *opening_pred) {
   if (pred.cols() != pred_names_.Dim())
     LK_ERR << "the prediction has " << pred.cols() << " columns, " << pred_names_.Source()
            << " names " << pred_names_.Dim();
@@ -133,6 +134,7 @@ double LipEvaluator::Add(const MatrixF &ref, const MatrixF &pred,
     cls = ClassifyLipFrames(bil, long_pauses, static_cast<int32>(T), opts_.frame_rate,
                             opts_.core, opts_.pause_margin, vow);
   acc_.Add(frames, cls, opts_.metrics.closed_mm, opts_.metrics.open_mm, speech);
+  if (opening_pred != nullptr) *opening_pred = frames.opening_pred;
   return T > 0 ? static_cast<double>(frames.max_error.mean()) : 0.0;
 }
 

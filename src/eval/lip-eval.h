@@ -57,10 +57,13 @@ class LipEvaluator {
   /// Scores one utterance and adds it to the totals; returns its mean lip
   /// vertex error (mm).  `phones` (may be null) gives bilabials, vowels and
   /// (without `voiced`) pauses; `voiced` (may be null; one entry per frame,
-  /// within the length tolerance) gives pauses and speech frames.  Throws,
-  /// adding nothing, on a column count or length mismatch.
+  /// within the length tolerance) gives pauses and speech frames.  If
+  /// `opening_pred` is non-null it receives the prediction's mouth opening
+  /// per frame (mm).  Throws, adding nothing, on a column count or length
+  /// mismatch.
   double Add(const MatrixF &ref, const MatrixF &pred,
-             const std::vector<PhoneSegment> *phones, const VectorF *voiced);
+             const std::vector<PhoneSegment> *phones, const VectorF *voiced,
+             VectorF *opening_pred = nullptr);
 
   const LipMetricsAccumulator &Totals() const { return acc_; }
 

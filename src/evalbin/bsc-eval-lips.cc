@@ -41,7 +41,8 @@ int main(int argc, char *argv[]) {
     ParseOptions po(usage);
     LipEvalOptions opts;
     opts.Register(&po);
-    std::string names_file, ref_names_file, pred_names_file, per_utt_wspecifier, vad_rspecifier;
+    std::string names_file, ref_names_file, pred_names_file, per_utt_wspecifier, vad_rspecifier,
+        opening_wspecifier;
     double max_fail_frac = 0.0;
     po.Register("names", &names_file, "Names file of both archives' columns (or --ref-names and --pred-names)");
     po.Register("ref-names", &ref_names_file, "Names file of the reference's columns");
@@ -49,6 +50,9 @@ int main(int argc, char *argv[]) {
     po.Register("vad-rspecifier", &vad_rspecifier,
                 "Voice activity per utterance (compute-vad at the BSC rate): pauses and speech frames");
     po.Register("max-fail-frac", &max_fail_frac, "Exit 0 if at most this fraction of the keys failed");
+    po.Register("opening-wspecifier", &opening_wspecifier,
+                "Per-frame mouth opening of the prediction in mm, a vector per utterance "
+                "(e.g. ark,t:opening.txt: which frames a set of labels closes)");
     po.Register("per-utt-wspecifier", &per_utt_wspecifier,
                 "Table of each utterance's lip vertex error, e.g. ark,t:lve.txt (for compute-mann-whitney)");
     po.Read(argc, argv);
@@ -79,6 +83,10 @@ int main(int argc, char *argv[]) {
     DoubleWriter per_utt;
     if (!per_utt_wspecifier.empty() && !per_utt.Open(per_utt_wspecifier))
       LK_ERR << "cannot open " << per_utt_wspecifier;
+    BaseFloatVectorWriter opening_writer;
+    if (!opening_wspecifier.empty() && !opening_writer.Open(opening_wspecifier))
+      LK_ERR << "cannot open " << opening_wspecifier;
+    VectorF opening;
     int64 num_done = 0, num_fail = 0;
     for (; !pred_reader.Done(); pred_reader.Next()) {
       const std::string key = pred_reader.Key();
@@ -95,8 +103,10 @@ int main(int argc, char *argv[]) {
           if (!vad_reader.HasKey(key)) LK_ERR << "no voice activity in " << vad_rspecifier;
           voiced = &vad_reader.Value(key);
         }
-        double lve = eval.Add(ref_reader.Value(key), pred_reader.Value(), phones, voiced);
+        double lve = eval.Add(ref_reader.Value(key), pred_reader.Value(), phones, voiced,
+                              opening_writer.IsOpen() ? &opening : nullptr);
         if (per_utt.IsOpen()) per_utt.Write(key, lve);
+        if (opening_writer.IsOpen()) opening_writer.Write(key, opening);
         ++num_done;
       } catch (const Error &e) {
         LK_WARN << "utterance " << key << ": " << e.message();
@@ -109,6 +119,7 @@ int main(int argc, char *argv[]) {
     int64 total = num_done + num_fail;
     bool ok = num_done > 0 && num_fail <= max_fail_frac * total;
     if (per_utt.IsOpen()) ok = per_utt.Close() && ok;
+    if (opening_writer.IsOpen()) ok = opening_writer.Close() && ok;
     return ok ? 0 : 1;
   } catch (const std::exception &e) {
     std::cerr << e.what() << '\n';

@@ -466,3 +466,90 @@ TEST(TrainMaeNewbob, ResumedRunEqualsUninterruptedRun) {
 
 }  // namespace
 }  // namespace lipkit
+
+namespace lipkit {
+namespace {
+
+// Half the training utterances have targets shifted by +1 and weigh 0: with
+// the weights the head learns the true map as if they were not there;
+// without them it is pulled off.
+TEST(TrainMaeNewbob, FrameWeightsLeaveZeroWeightFramesOut) {
+  auto train = [](bool use_weights) {
+    Synthetic s;
+    MakeSynthetic(&s, RegressorOptions());
+    RegressCache weighted(1 << 26, "");
+    int32 u = 0;
+    s.train.ForEach(0, [&](const MatrixF &x, const MatrixF &t) {
+      const bool bad = (u++ % 2 == 1);
+      MatrixF tw(t.rows(), t.cols() + (use_weights ? 1 : 0));
+      tw.leftCols(t.cols()) = t.array() + (bad ? 1.0f : 0.0f);
+      if (use_weights) tw.col(t.cols()).setConstant(bad ? 0.0f : 1.0f);
+      weighted.Add("u" + std::to_string(u), x, tw);
+    });
+    weighted.Finish();
+    MaeTrainOptions opts = SyntheticOptions();
+    opts.learn_rate = 0.1;  // the weighted frames' gradient is doubled
+    NewbobOptions newbob;
+    newbob.max_iters = 60;
+    newbob.end_halving_impr = 1e-4;
+    TrainMaeNewbob(PassOf(weighted), PassOf(s.heldout), opts, newbob, "", s.begin,
+                   &s.nnet);
+    return RunMaeEpoch(PassOf(s.heldout), false, opts, 0, 0, 0, s.begin, &s.nnet)
+        .stats.Mae();
+  };
+  const double with = train(true), without = train(false);
+  EXPECT_LT(with, 0.02) << "weighted " << with << ", unweighted " << without;
+  EXPECT_GT(without, 5 * with) << "weighted " << with << ", unweighted " << without;
+}
+
+// --frame-weights: the training pass carries each frame's weight as one more
+// target column, the held-out pass does not; a negative weight is an error
+// naming the key, the frame and the table.
+TEST(RegressDataSets, FrameWeightsRideAlongAsALastTargetColumn) {
+  Nnet<BaseFloat> body = FromProto(
+      "<AffineTransform> <InputDim> 3 <OutputDim> 4\n<Selu>\n"
+      "<LinearTransform> <OutputDim> 2\n", 4);
+  for (int32 c : {0, 2}) body.SetFrozen(c, true);
+  std::vector<std::pair<std::string, MatrixF>> feats, targets;
+  std::ostringstream w;
+  for (int32 u = 0; u < 3; u++) {
+    MatrixF f = MatrixF::Constant(4, 3, 0.1f * u), t = MatrixF::Constant(4, 2, 0.5f);
+    feats.emplace_back("u" + std::to_string(u), f);
+    targets.emplace_back("u" + std::to_string(u), t);
+    w << "u" << u << " [ " << u << " " << u + 1 << " " << u + 2 << " " << u + 3 << " ]\n";
+  }
+  const std::string dir = ::testing::TempDir();
+  WriteTextArchive(dir + "/fw-feats.ark", feats);
+  WriteTextArchive(dir + "/fw-targets.ark", targets);
+  std::ofstream(dir + "/fw-weights.ark") << w.str();
+  MaeTrainOptions topts;
+  RegressDataOptions dopts;
+  dopts.held_out_utts = 1;
+  dopts.frame_weights = "ark,t:" + dir + "/fw-weights.ark";
+  RegressDataSets sets(dopts, topts, "ark:" + dir + "/fw-feats.ark",
+                       "ark:" + dir + "/fw-targets.ark", {}, "", body, 3);
+  std::vector<float> seen;
+  sets.Train()(0, [&](const MatrixF &, const MatrixF &t) {
+    ASSERT_EQ(t.cols(), 3);
+    for (Eigen::Index r = 0; r < t.rows(); ++r) seen.push_back(t(r, 2));
+  });
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(seen, (std::vector<float>{1, 2, 2, 3, 3, 4, 4, 5}));  // u1 and u2
+  sets.HeldOut()(0, [&](const MatrixF &, const MatrixF &t) { EXPECT_EQ(t.cols(), 2); });
+  VectorF median;
+  sets.GetTargetMedian(&median);
+  EXPECT_EQ(median.size(), 2);
+  std::ofstream(dir + "/fw-bad.ark") << "u1 [ 1 -1 1 1 ]\nu2 [ 1 1 1 1 ]\n";
+  dopts.frame_weights = "ark,t:" + dir + "/fw-bad.ark";
+  try {
+    RegressDataSets bad(dopts, topts, "ark:" + dir + "/fw-feats.ark",
+                        "ark:" + dir + "/fw-targets.ark", {}, "", body, 3);
+    ADD_FAILURE() << "a negative frame weight was accepted";
+  } catch (const Error &e) {
+    EXPECT_NE(std::string(e.what()).find("utterance u1: frame weight -1 at frame 1 in ark,t:"),
+              std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lipkit

@@ -502,6 +502,11 @@ void RegressDataOptions::Register(OptionsItf *opts) {
   opts->Register("cache-dir", &cache_dir,
                  "Directory for the part of the cache beyond --cache-mb "
                  "(default: --checkpoint-dir); deleted at the end");
+  opts->Register("frame-weights", &frame_weights,
+                 "Per-utterance weight vectors of the training frames (>= 0), "
+                 "e.g. ark:w.ark: each frame's MAE gradient is scaled by its "
+                 "weight over the minibatch's mean; the held-out MAE is "
+                 "unweighted");
 }
 
 void RegressDataOptions::Validate() const {
@@ -516,7 +521,7 @@ void RegressDataOptions::Validate() const {
 std::string RegressDataOptions::ToString() const {
   std::ostringstream os;
   os << "--held-out-utts=" << held_out_utts << " --cache-mb=" << cache_mb
-     << " --cache-dir=" << cache_dir;
+     << " --cache-dir=" << cache_dir << " --frame-weights=" << frame_weights;
   return os.str();
 }
 
@@ -530,6 +535,7 @@ RegressDataSets::RegressDataSets(const RegressDataOptions &opts,
     : feats_(feats_rspecifier), targets_(targets_rspecifier),
       cv_feats_(opts.cv_feats.empty() ? feats_rspecifier : opts.cv_feats),
       cv_targets_(opts.cv_feats.empty() ? targets_rspecifier : opts.cv_targets),
+      weights_(opts.frame_weights),
       columns_(columns), length_tolerance_(train_opts.length_tolerance),
       train_skip_(opts.held_out_utts),
       cv_count_(opts.cv_feats.empty() ? opts.held_out_utts : -1),
@@ -548,7 +554,9 @@ RegressDataSets::RegressDataSets(const RegressDataOptions &opts,
     // Checks every training utterance and samples the targets; the passes
     // read the tables again.
     RegressPassCounts c = Read(true, [&](const std::string &, const MatrixF &,
-                                         const MatrixF &t) { median_.Add(t); });
+                                         const MatrixF &t) {
+      median_.Add(weights_.empty() ? t : MatrixF(t.leftCols(t.cols() - 1)));
+    });
     Check(c, true);
     train_frames_ = c.num_frames;
     return;
@@ -569,7 +577,7 @@ RegressDataSets::RegressDataSets(const RegressDataOptions &opts,
     RegressCache *cache = train ? train_cache_.get() : cv_cache_.get();
     RegressPassCounts c = Read(
         train, [&](const std::string &key, const MatrixF &f, const MatrixF &t) {
-          if (train) median_.Add(t);
+          if (train) median_.Add(weights_.empty() ? t : MatrixF(t.leftCols(t.cols() - 1)));
           cache->Add(key, RunPrefix(f, &x), t);
           frames += t.rows();
           progress.Update(frames);
@@ -597,10 +605,46 @@ const MatrixF &RegressDataSets::RunPrefix(const MatrixF &feats,
 RegressPassCounts RegressDataSets::Read(
     bool train, const std::function<void(const std::string &, const MatrixF &,
                                          const MatrixF &)> &fn) const {
-  return ForEachRegressUtterance(
-      train ? feats_ : cv_feats_, train ? targets_ : cv_targets_, columns_,
-      input_dim_,
-      length_tolerance_, train ? train_skip_ : 0, train ? -1 : cv_count_, fn);
+  if (!train || weights_.empty())
+    return ForEachRegressUtterance(
+        train ? feats_ : cv_feats_, train ? targets_ : cv_targets_, columns_,
+        input_dim_,
+        length_tolerance_, train ? train_skip_ : 0, train ? -1 : cv_count_, fn);
+  // Training frames with weights: the weights ride along as one more target
+  // column (through the cache and the shuffle), RunMaeEpoch takes them off.
+  RandomAccessBaseFloatVectorReader weights(weights_);
+  MatrixF tw;
+  int64 num_missing = 0;
+  RegressPassCounts c = ForEachRegressUtterance(
+      feats_, targets_, columns_, input_dim_, length_tolerance_, train_skip_, -1,
+      [&](const std::string &key, const MatrixF &f, const MatrixF &t) {
+        if (!weights.HasKey(key)) {
+          // Counted and reported, not fatal per key: the pass checks totals.
+          ++num_missing;
+          LK_WARN << "utterance " << key << ": no frame weights in " << weights_
+                  << "; its frames weigh 1";
+        }
+        tw.resize(t.rows(), t.cols() + 1);
+        tw.leftCols(t.cols()) = t;
+        tw.col(t.cols()).setOnes();
+        if (weights.HasKey(key)) {
+          const VectorF &w = weights.Value(key);
+          if (w.size() < t.rows() - length_tolerance_ || w.size() == 0)
+            LK_ERR << "utterance " << key << ": " << w.size()
+                   << " frame weights for " << t.rows() << " frames in " << weights_;
+          for (Eigen::Index r = 0; r < t.rows(); ++r) {
+            const float v = w(std::min<Eigen::Index>(r, w.size() - 1));
+            if (!(v >= 0.0f && std::isfinite(v)))
+              LK_ERR << "utterance " << key << ": frame weight " << v << " at frame "
+                     << r << " in " << weights_ << " (expected >= 0)";
+            tw(r, t.cols()) = v;
+          }
+        }
+        fn(key, f, tw);
+      });
+  if (num_missing > 0)
+    LK_WARN << num_missing << " training utterances had no frame weights in " << weights_;
+  return c;
 }
 
 void RegressDataSets::Check(const RegressPassCounts &c, bool train) const {
@@ -662,9 +706,22 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
                           expected_frames);
   MaeEpochResult res;
   MatrixF x, t, out, diff;
+  const int32 out_dim = nnet->OutputDim();
+  MatrixF tw;
   auto run_batch = [&](int32 count) {
     buffer->Take(count, input_dim, &x, &t);
-    if (train) {
+    if (train && t.cols() == out_dim + 1) {
+      // Frame weights in the last column: scale each frame's gradient by its
+      // weight over the minibatch's mean weight (all zero: no step).
+      tw = t;
+      t = tw.leftCols(out_dim);
+      const MatrixF &y = nnet->Propagate(x, begin);
+      ComputeMae(y, t, &res.stats, &diff);
+      const double sum = tw.col(out_dim).cast<double>().sum();
+      const float scale = sum > 0 ? static_cast<float>(tw.rows() / sum) : 0.0f;
+      for (Eigen::Index r = 0; r < diff.rows(); ++r) diff.row(r) *= tw(r, out_dim) * scale;
+      nnet->Backprop(diff, n, sgd);
+    } else if (train) {
       const MatrixF &y = nnet->Propagate(x, begin);
       ComputeMae(y, t, &res.stats, &diff);
       nnet->Backprop(diff, n, sgd);
@@ -678,7 +735,8 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
     if (inputs.cols() != nnet->DimAt(begin))
       LK_ERR << "Training inputs have dim " << inputs.cols()
              << ", component " << begin << " expects " << nnet->DimAt(begin);
-    if (targets.cols() != nnet->OutputDim())
+    if (targets.cols() != nnet->OutputDim() &&
+        !(train && targets.cols() == nnet->OutputDim() + 1))
       LK_ERR << "Targets have " << targets.cols() << " columns, the network "
              << "outputs " << nnet->OutputDim();
     if (!buffer)

@@ -215,6 +215,11 @@ struct RegressDataOptions {
   double cache_mb = 4096;
   /// Where the cache beyond cache_mb goes (default: the caller's directory).
   std::string cache_dir;
+  /// Per-utterance weight vectors (one per training frame, >= 0): frame r of
+  /// a minibatch contributes w_r / mean(w) of its MAE gradient, so frames
+  /// that matter more to a viewer (closed lips, say) pull harder.  The
+  /// held-out MAE stays unweighted.  Empty: every frame weighs 1.
+  std::string frame_weights;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
@@ -256,7 +261,7 @@ class RegressDataSets {
   void Check(const RegressPassCounts &c, bool train) const;
   /// The output of the fixed components for `feats` (feats itself if none).
   const MatrixF &RunPrefix(const MatrixF &feats, MatrixF *x) const;
-  std::string feats_, targets_, cv_feats_, cv_targets_;
+  std::string feats_, targets_, cv_feats_, cv_targets_, weights_;
   std::vector<int32> columns_;
   int32 length_tolerance_, train_skip_, cv_count_, input_dim_;
   double max_fail_frac_;
@@ -280,7 +285,11 @@ struct MaeEpochResult {
 };
 
 /// One pass: with `train`, shuffled minibatch SGD (momentum, `learn_rate`)
-/// of components [begin, end) on MAE; otherwise evaluation in order.  Every
+/// of components [begin, end) on MAE; otherwise evaluation in order.  Targets
+/// with one column more than the network's output carry frame weights in
+/// that column (RegressDataOptions::frame_weights): each frame's gradient is
+/// scaled by its weight over the minibatch's mean weight; the MAE reported
+/// is unweighted.  Every
 /// component below `begin` must be frozen or parameter-free (the pass
 /// supplies their output).  `expected_frames` (0 if unknown) gives progress
 /// lines an ETA.

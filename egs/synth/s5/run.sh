@@ -30,13 +30,17 @@
 #      ground truth from the phone timings rendered to RGB-D and fitted
 #      (local/make_av_corpus.sh): fitted labels for training
 #   7  regressors: the AM cut at its bottleneck plus a linear head trained
-#      with MAE (nnet-regress), the same network from a random start, and
-#      the AM with its top two layers fine-tuned with the head
+#      with MAE (nnet-regress), the same network from a random start, the
+#      AM with its top two layers fine-tuned with the head, and the paper's
+#      system trained with more weight on the frames where the labels close
+#      the lips in speech (p, b, m)
 #   8  post-processing scales chosen on the dev subjects
 #      (local/tune_postprocess.sh), evaluation on the test subjects
 #      (local/evaluate.sh): exp/eval/results.md
-#   9  animation of real human speech no model saw (local/animate.sh):
-#      LibriVox clips (pocketsphinx-testdata) and Asterisk prompts
+#   9  animation of real human speech no model saw (local/animate.sh, with
+#      the closure-weighted regressor): LibriVox clips (pocketsphinx-testdata)
+#      and Asterisk prompts; their closed lips in pauses and open lips in
+#      speech (local/score_real.sh)
 set -euo pipefail
 stage=0
 stop_stage=100
@@ -47,6 +51,8 @@ smbr=false
 am_targets=sat
 augment=true
 pad_silence=true
+closure_weight=4
+regressors="am rand am_ft am_w"
 seed=1
 usage="Usage: ./run.sh [options]   (from egs/synth/s5, after make at the top)
 Options:
@@ -67,6 +73,11 @@ Options:
                             utterance of the AV corpus, as recordings have (default
                             $pad_silence); the AM corpus stays as the engines speak
                             it (flat-start GMMs lose paths in long padded silence)
+  --closure-weight W        the am_w regressor's weight on frames where the labels
+                            close the lips in speech (local/closure_weights.sh;
+                            default $closure_weight, chosen on the dev subjects)
+  --regressors LIST         stage 7 trains these of "am rand am_ft am_w" (default all;
+                            stage 8 scores all four)
   --smbr BOOL               run stage 4, sMBR training (default $smbr; needs
                             --am-targets mono)
   --seed N                  seed of the corpora (default $seed)
@@ -241,16 +252,26 @@ if run_stage 7; then
   # The paper's system (the AM frozen up to its bottleneck, a linear head:
   # the reference row), the same network from a random start, and beyond the
   # paper the AM's top two layers (bottleneck and last hidden) fine-tuned
-  # with the head.
-  for init in am rand am_ft; do
+  # with the head, and the paper's system with the frames where the labels
+  # close the lips in speech weighted --closure-weight (under MAE a closure
+  # of a few frames among open ones is what the median gives up).
+  for init in $regressors; do
     d=exp/regress_$init
+    ropts="$reg_opts"
     case $init in
       am) what="the AM $am"; opts=(--random-init false) ;;
       rand) what="a random start"; opts=(--random-init true) ;;
-      am_ft) what="the AM $am, its top two layers fine-tuned"; opts=(--random-init false) ;;
+      am_ft) what="the AM $am, its top two layers fine-tuned"; opts=(--random-init false)
+             ropts="$reg_opts --unfreeze-top=2" ;;
+      am_w) what="the AM $am, closures weighted $closure_weight"; opts=(--random-init false)
+            mkdir -p "$d"
+            local/closure_weights.sh --weight "$closure_weight" --face "$generic" \
+              scp:exp/av/train/bsc_fit.scp ark,t:- 2> "$d/closure_weights.log" |
+              if $augment; then utils/map_table_keys.sh --keep-original true data/av/train_degraded/utt2orig; else cat; fi \
+              > "$d/frame_weights.txt" || err "closure weights failed (see $d/closure_weights.log)"
+            ropts="$reg_opts --frame-weights=ark,t:$d/frame_weights.txt" ;;
+      *) err "--regressors: unknown regressor '$init' (am, rand, am_ft, am_w)" ;;
     esac
-    ropts="$reg_opts"
-    [ "$init" = am_ft ] && ropts="$reg_opts --unfreeze-top=2"
     step 7 "regressor from $what" "$d/log"
     steps/train_regressor.sh "${opts[@]}" \
       --regress-opts "$ropts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
@@ -263,26 +284,33 @@ if run_stage 8; then
   # The scales of bsc-postprocess are chosen for this face model on held-out
   # dev subjects (never the test ones); animate.sh then uses them too.
   local/tune_postprocess.sh --face "$generic" exp/regress_am data/av/dev exp/av/dev exp/tune_pp
-  cp exp/tune_pp/best.conf exp/regress_am/postprocess.conf
+  for r in am rand am_ft am_w; do cp exp/tune_pp/best.conf exp/regress_$r/postprocess.conf; done
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
     --postprocess-config exp/tune_pp/best.conf \
-    data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand exp/regress_am_ft
-  # Curves and a side-by-side video of one test utterance: prediction | truth.
+    data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand exp/regress_am_ft exp/regress_am_w
+  # Curves and a side-by-side video of one test utterance: prediction | truth
+  # (the closure-weighted regressor where it was trained, else the paper's).
+  show=regress_am; what="AM-initialised"
+  [ -s exp/eval/regress_am_w/pp.ark ] && { show=regress_am_w; what="AM-initialised, closures weighted"; }
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"
-  bsc-map-names --from-names="$s32" --to-names="$n51" ark:exp/eval/regress_am/pp.ark \
-    ark:exp/eval/regress_am/pp51.ark 2> exp/eval/log/map.log
+  bsc-map-names --from-names="$s32" --to-names="$n51" ark:"exp/eval/$show/pp.ark" \
+    ark:"exp/eval/$show/pp51.ark" 2> exp/eval/log/map.log
   utils/plot_bsc.sh --names "$s32" --compare scp:exp/av/test/bsc_true.scp --compare-names "$n51" \
-    --labels predicted,truth --title "$utt: AM-initialised prediction (post-processed) and truth" \
-    ark:exp/eval/regress_am/pp.ark "$utt" exp/eval/curves_"$utt".png 2> exp/eval/log/plot.log
+    --labels predicted,truth --title "$utt: $what prediction (post-processed) and truth" \
+    ark:"exp/eval/$show/pp.ark" "$utt" exp/eval/curves_"$utt".png 2> exp/eval/log/plot.log
   wav="$(awk -v u="$utt" '$1 == u { print $2 }' data/av/test/wav.scp)"
   # shellcheck disable=SC2086
   utils/make_video.sh $render --compare scp:exp/av/test/bsc_true.scp "$generic" \
-    ark:exp/eval/regress_am/pp51.ark "$utt" "$wav" exp/eval/"$utt".mp4 2> exp/eval/log/video.log ||
+    ark:"exp/eval/$show/pp51.ark" "$utt" "$wav" exp/eval/"$utt".mp4 2> exp/eval/log/video.log ||
     err "video failed (see exp/eval/log/video.log)"
 fi
 
 if run_stage 9; then
-  step 9 "animating real speech no model saw" exp/animate
+  # The closure-weighted regressor where it was trained (it closes the lips
+  # at p, b, m), else the paper's.
+  anim_reg=exp/regress_am
+  [ -s exp/regress_am_w/final.nnet ] && anim_reg=exp/regress_am_w
+  step 9 "animating real speech no model saw with $anim_reg" exp/animate
   clips=()
   for f in /usr/share/pocketsphinx/test/data/librivox/*.wav; do [ -f "$f" ] && clips+=("$f"); done
   clips=("${clips[@]:0:$real_clips}")
@@ -293,7 +321,7 @@ if run_stage 9; then
   for f in "${clips[@]}"; do
     u="$(basename "$f" .wav)"
     # shellcheck disable=SC2086
-    local/animate.sh $render --face "$generic" exp/regress_am "$f" "exp/animate/$u"
+    local/animate.sh $render --face "$generic" "$anim_reg" "$f" "exp/animate/$u"
   done
   # No truth for real speech: closed lips in the pauses and open lips in the
   # speech that the clips' energy VAD finds, raw, post-processed, and with
@@ -307,12 +335,12 @@ if run_stage 9; then
       [ -f "$f" ] || continue
       u="$(basename "$f" .wav)"
       [ -d "exp/animate/$u" ] && continue
-      local/animate.sh --render false --face "$generic" exp/regress_am "$f" "exp/animate_score/$u" 2> /dev/null ||
+      local/animate.sh --render false --face "$generic" "$anim_reg" "$f" "exp/animate_score/$u" 2> /dev/null ||
         err "animating $f failed (see exp/animate_score/$u/log)"
       score_dirs+=("exp/animate_score/$u/")
     done
   fi
-  local/score_real.sh --face "$generic" exp/regress_am exp/animate/real.tsv "${score_dirs[@]}" \
+  local/score_real.sh --face "$generic" "$anim_reg" exp/animate/real.tsv "${score_dirs[@]}" \
     > exp/animate/real.md 2> exp/animate/score_real.log || err "scoring the real clips failed (see exp/animate/score_real.log)"
   echo "run.sh: real speech, closed lips in pauses and open lips in speech (pauses from the energy VAD): exp/animate/real.md" >&2
   grep '^| all ' exp/animate/real.md >&2
