@@ -76,7 +76,7 @@ Options:
   --closure-weight W        the am_w regressor's weight on frames where the labels
                             close the lips in speech (local/closure_weights.sh;
                             default $closure_weight, chosen on the dev subjects)
-  --regressors LIST         stage 7 trains these of "am rand am_ft am_w" (default all;
+  --regressors LIST         stage 7 trains these of 'am rand am_ft am_w' (default all;
                             stage 8 scores all four)
   --smbr BOOL               run stage 4, sMBR training (default $smbr; needs
                             --am-targets mono)
