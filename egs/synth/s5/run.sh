@@ -37,8 +37,8 @@
 #   8  post-processing scales chosen on the dev subjects
 #      (local/tune_postprocess.sh), evaluation on the test subjects
 #      (local/evaluate.sh): exp/eval/results.md
-#   9  animation of real human speech no model saw (local/animate.sh, with
-#      the closure-weighted regressor): LibriVox clips (pocketsphinx-testdata)
+#   9  animation of real human speech no model saw (local/animate.sh, the
+#      paper's regressor): LibriVox clips (pocketsphinx-testdata)
 #      and Asterisk prompts; their closed lips in pauses and open lips in
 #      speech (local/score_real.sh)
 set -euo pipefail
@@ -288,10 +288,8 @@ if run_stage 8; then
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
     --postprocess-config exp/tune_pp/best.conf \
     data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand exp/regress_am_ft exp/regress_am_w
-  # Curves and a side-by-side video of one test utterance: prediction | truth
-  # (the closure-weighted regressor where it was trained, else the paper's).
+  # Curves and a side-by-side video of one test utterance: prediction | truth.
   show=regress_am; what="AM-initialised"
-  [ -s exp/eval/regress_am_w/pp.ark ] && { show=regress_am_w; what="AM-initialised, closures weighted"; }
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"
   bsc-map-names --from-names="$s32" --to-names="$n51" ark:"exp/eval/$show/pp.ark" \
     ark:"exp/eval/$show/pp51.ark" 2> exp/eval/log/map.log
@@ -306,10 +304,10 @@ if run_stage 8; then
 fi
 
 if run_stage 9; then
-  # The closure-weighted regressor where it was trained (it closes the lips
-  # at p, b, m), else the paper's.
+  # The paper's system: the closure-weighted one closes the lips at p, b, m
+  # of the synthetic test voices but keeps them too closed in real speech
+  # (open in about half of its frames; README, "Animation quality").
   anim_reg=exp/regress_am
-  [ -s exp/regress_am_w/final.nnet ] && anim_reg=exp/regress_am_w
   step 9 "animating real speech no model saw with $anim_reg" exp/animate
   clips=()
   for f in /usr/share/pocketsphinx/test/data/librivox/*.wav; do [ -f "$f" ] && clips+=("$f"); done
