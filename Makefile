@@ -5,7 +5,8 @@
 #   make test     build and run all unit tests and golden tests
 #   make bench    run the benchmarks under tests/bench/
 #   make demo     deps, build, the face model, then egs/synth/s5/run.sh (quick:
-#                 speech to a face video on synthetic data, about 25 minutes)
+#                 speech to a face video on synthetic data: about 6 minutes
+#                 of build and 13 of recipe on 2 cores)
 #   make clean    remove build/ and bin/
 #
 # The build is non-recursive: each src/<dir>/module.mk names its direct
