@@ -237,8 +237,10 @@ TEST(BscGltf, MeshAndMorphTargetsMatchTheModelInMetres) {
     EXPECT_NEAR(nrm[3 * i + 1], 0, 1e-7);
     EXPECT_NEAR(nrm[3 * i + 2], 1, 1e-7);
   }
+  // The model's sRGB grey 0.5 is linear 0.214 in COLOR_0.
   std::vector<double> col = Read(g, prim["attributes"]["COLOR_0"]);
-  EXPECT_EQ(col, std::vector<double>(15, 0.5));
+  ASSERT_EQ(col.size(), 15u);
+  for (double c : col) EXPECT_NEAR(c, 0.2140411, 1e-6);
 
   ASSERT_EQ(prim["targets"].size(), 3u);
   EXPECT_EQ(mesh["extras"]["targetNames"],
@@ -410,7 +412,9 @@ TEST(BscGltf, WithoutNormalsOrColours) {
   EXPECT_FALSE(prim["attributes"].contains("NORMAL"));
   EXPECT_FALSE(prim["attributes"].contains("COLOR_0"));
   EXPECT_FALSE(prim["targets"][0].contains("NORMAL"));
-  EXPECT_EQ(g.j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"][0], 0.8);
+  // The sRGB skin tone 0.8 as a linear factor.
+  EXPECT_NEAR(g.j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"][0].get<double>(),
+              0.6038273, 1e-6);
 }
 
 TEST(BscGltf, LargeMeshesUse32BitIndicesAndOddIndexCountsArePadded) {
@@ -458,6 +462,24 @@ TEST(ParseGlb, RejectsBrokenContainers) {
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParseGlb("glTF", "x.glb", &j, &b); }).find("too short"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace lipkit
+
+namespace lipkit {
+namespace {
+
+// IEC 61966-2-1's decoding at known points (within 1e-6): the linear toe,
+// the knee, mid grey, the ends, and clamping.
+TEST(SrgbToLinear, MatchesTheStandardsCurve) {
+  EXPECT_NEAR(SrgbToLinear(0.0f), 0.0, 1e-7);
+  EXPECT_NEAR(SrgbToLinear(0.04f), 0.04 / 12.92, 1e-7);
+  EXPECT_NEAR(SrgbToLinear(0.5f), 0.2140411, 1e-6);
+  EXPECT_NEAR(SrgbToLinear(0.8f), 0.6038273, 1e-6);
+  EXPECT_NEAR(SrgbToLinear(1.0f), 1.0, 1e-6);
+  EXPECT_NEAR(SrgbToLinear(1.5f), 1.0, 1e-6);
+  EXPECT_NEAR(SrgbToLinear(-0.1f), 0.0, 1e-7);
 }
 
 }  // namespace

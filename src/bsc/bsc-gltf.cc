@@ -125,6 +125,11 @@ std::vector<int32> MapBscNamesToModel(const BscNames &names,
   return map;
 }
 
+float SrgbToLinear(float c) {
+  const double x = std::min(1.0, std::max(0.0, static_cast<double>(c)));
+  return static_cast<float>(x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4));
+}
+
 void MakeGltfAnimation(const MatrixF &bsc,
                        const BscNames &names,
                        const std::vector<int32> &column_to_shape,
@@ -239,7 +244,8 @@ GltfFaceWriter::GltfFaceWriter(const BlendshapeModel &model,
   }
   if (model.Colors().size() != 0) {
     has_colors_ = true;
-    MatrixF col = model.Colors().cwiseMax(0.0f).cwiseMin(1.0f);
+    // The model's colours are sRGB; COLOR_0 is linear.
+    MatrixF col = model.Colors().unaryExpr([](float c) { return SrgbToLinear(c); });
     view_col_ = AddView(Vec3Bytes(col), kArrayBuffer);
   }
   // 16-bit indices when they fit (65535 is the primitive-restart value,
@@ -389,8 +395,10 @@ std::string GltfFaceWriter::MakeGlb(const std::string &name,
                        {"extras", {{"targetNames", target_names_}}}};
   // Without albedo the base colour is a skin tone; with it, COLOR_0 gives
   // the colour and the factor stays white.
+  // The skin tone is sRGB (0.8, 0.62, 0.53); the factor is linear.
   std::vector<double> base = has_colors_ ? std::vector<double>{1, 1, 1, 1}
-                                         : std::vector<double>{0.8, 0.62, 0.53, 1};
+                                         : std::vector<double>{SrgbToLinear(0.8f), SrgbToLinear(0.62f),
+                                                               SrgbToLinear(0.53f), 1};
   ordered_json material = {
       {"name", "skin"},
       {"pbrMetallicRoughness",

@@ -57,6 +57,13 @@ struct GltfAnimation {
   MatrixF weights;  ///< times.size() x num_shapes
 };
 
+/// The sRGB transfer function undone (IEC 61966-2-1): display value c in
+/// [0, 1] to linear light.  A model's vertex colours are sRGB, as bsc-render
+/// shows them and as OBJ files and paint tools store them; glTF's COLOR_0 and
+/// baseColorFactor are linear, so the exporter converts (without it Blender
+/// and three.js show a washed-out face).
+float SrgbToLinear(float c);
+
 /// Frame t of `bsc` becomes the key at start_time + t / frame_rate; column
 /// j sets shape column_to_shape[j], shapes no column drives stay 0.  A clip
 /// of N frames lasts N / frame_rate seconds, as in every export (frame t
