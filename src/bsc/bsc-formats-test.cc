@@ -178,3 +178,50 @@ TEST(BscFormats, ResampleKeepsSamplesOnFrameTimes) {
 
 }  // namespace
 }  // namespace lipkit
+
+namespace lipkit {
+namespace {
+
+// Lines where the app lost the face ('<timecode>,0') are kept apart; the
+// gap is interpolated or held, and the ends hold the nearest tracked line.
+TEST(LiveLinkFace, LostTrackingLinesAreFilled) {
+  const std::string header = "Timecode,BlendShapeCount,JawOpen\n";
+  std::istringstream is(header +
+                        "00:00:00:00.000,0\n"      // lost before the first
+                        "00:00:00:01.000,1,0.2\n"
+                        "00:00:00:02.000,0\n"      // an inner gap of two
+                        "00:00:00:03.000,0\n"
+                        "00:00:00:04.000,1,0.8\n"
+                        "00:00:00:05.000,0\n");    // lost after the last
+  LiveLinkTake take;
+  ReadLiveLinkCsv(is, "t.csv", 10.0, &take);
+  ASSERT_EQ(take.times.size(), 2u);
+  ASSERT_EQ(take.lost_times.size(), 4u);
+  LiveLinkTake held = take, interp = take;
+  FillLostLiveLinkRows(LostRowFill::kHold, &held);
+  FillLostLiveLinkRows(LostRowFill::kInterpolate, &interp);
+  MatrixF h, i;
+  ResampleLinear(held.times, held.values, 10.0, &h);
+  ResampleLinear(interp.times, interp.values, 10.0, &i);
+  ASSERT_EQ(h.rows(), 6);
+  ASSERT_EQ(i.rows(), 6);
+  const float want_h[] = {0.2f, 0.2f, 0.2f, 0.2f, 0.8f, 0.8f};
+  const float want_i[] = {0.2f, 0.2f, 0.4f, 0.6f, 0.8f, 0.8f};
+  for (int t = 0; t < 6; ++t) {
+    EXPECT_NEAR(h(t, 0), want_h[t], 1e-6) << t;
+    EXPECT_NEAR(i(t, 0), want_i[t], 1e-6) << t;
+  }
+  EXPECT_TRUE(held.lost_times.empty());
+  // A take that lost the face on every line is an error saying so.
+  std::istringstream all_lost(header + "00:00:00:00.000,0\n00:00:00:01.000,0\n");
+  try {
+    ReadLiveLinkCsv(all_lost, "lost.csv", 10.0, &take);
+    ADD_FAILURE() << "accepted a take without a tracked line";
+  } catch (const Error &e) {
+    EXPECT_NE(std::string(e.what()).find("lost.csv: tracking was lost on all 2 lines"),
+              std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lipkit

@@ -150,6 +150,7 @@ void ReadLiveLinkCsv(std::istream &is, const std::string &source,
                      double timecode_rate, LiveLinkTake *take) {
   take->columns.clear();
   take->times.clear();
+  take->lost_times.clear();
   std::vector<std::vector<float>> rows;
   std::string line;
   int64 line_no = 0;
@@ -187,16 +188,24 @@ void ReadLiveLinkCsv(std::istream &is, const std::string &source,
       num_fields = f.size();
       continue;
     }
-    if (f.size() != num_fields)
+    // Where the app lost the face it writes the timecode and a count of 0.
+    const bool lost = f.size() == 2 && f[1] == "0";
+    if (f.size() != num_fields && !lost)
       LK_ERR << source << ":" << line_no << ": expected " << num_fields
              << " comma-separated fields as in the header, got " << f.size();
     double t;
     std::string why;
     if (!ParseLiveLinkTimecode(f[0], timecode_rate, &t, &why))
       LK_ERR << source << ":" << line_no << ": " << why;
-    if (!take->times.empty() && !(t > take->times.back()))
+    const double prev = std::max(take->times.empty() ? -1.0 : take->times.back(),
+                                 take->lost_times.empty() ? -1.0 : take->lost_times.back());
+    if (!(t > prev) && (!take->times.empty() || !take->lost_times.empty()))
       LK_ERR << source << ":" << line_no << ": timecode " << f[0]
              << " is not after the previous line's (timecodes must increase)";
+    if (lost) {
+      take->lost_times.push_back(t);
+      continue;
+    }
     int64 count;
     if (!ConvertStringToInteger(f[1], &count) ||
         count != static_cast<int64>(num_fields - 2))
@@ -215,10 +224,45 @@ void ReadLiveLinkCsv(std::istream &is, const std::string &source,
     rows.push_back(std::move(row));
   }
   if (take->columns.empty()) LK_ERR << source << ": empty file, no header";
+  if (rows.empty() && !take->lost_times.empty())
+    LK_ERR << source << ": tracking was lost on all " << take->lost_times.size()
+           << " lines (each is '<timecode>,0'): no face to import";
   if (rows.empty()) LK_ERR << source << ": no frames after the header";
   take->values.resize(rows.size(), take->columns.size());
   for (size_t i = 0; i < rows.size(); ++i)
     for (size_t k = 0; k < rows[i].size(); ++k) take->values(i, k) = rows[i][k];
+}
+
+void FillLostLiveLinkRows(LostRowFill fill, LiveLinkTake *take) {
+  if (take->lost_times.empty()) return;
+  LK_ASSERT(!take->times.empty());
+  std::vector<double> times;
+  std::vector<int64> src;  // row of values for each output time
+  size_t i = 0, l = 0;
+  const std::vector<double> &lost = take->lost_times;
+  while (i < take->times.size() || l < lost.size()) {
+    if (l >= lost.size() || (i < take->times.size() && take->times[i] < lost[l])) {
+      times.push_back(take->times[i]);
+      src.push_back(static_cast<int64>(i));
+      ++i;
+      continue;
+    }
+    // A lost time: before the first tracked line it takes the first, after
+    // the last the last; inside a gap, with kHold, the one before it.  With
+    // kInterpolate an inner lost time adds nothing (the resampler
+    // interpolates between the tracked lines around it).
+    const bool before = (i == 0), after = (i >= take->times.size());
+    if (before || after || fill == LostRowFill::kHold) {
+      times.push_back(lost[l]);
+      src.push_back(before ? 0 : static_cast<int64>(i) - 1);
+    }
+    ++l;
+  }
+  MatrixF values(times.size(), take->values.cols());
+  for (size_t r = 0; r < times.size(); ++r) values.row(r) = take->values.row(src[r]);
+  take->times = std::move(times);
+  take->values = std::move(values);
+  take->lost_times.clear();
 }
 
 void ResampleLinear(const std::vector<double> &times, const MatrixF &values,

@@ -48,13 +48,29 @@ struct LiveLinkTake {
   std::vector<std::string> columns;  ///< value columns, as in the header
   std::vector<double> times;         ///< seconds, strictly increasing
   MatrixF values;                    ///< one row per line, one column each
+  /// Times of the lines where the app lost tracking: it writes only
+  /// '<timecode>,0' there.  Those lines are not in times/values.
+  std::vector<double> lost_times;
 };
+
+/// How lost-tracking lines are filled (LiveLinkTake::lost_times): linear
+/// interpolation across the gap, or the last tracked values held.  Before
+/// the first and after the last tracked line the nearest tracked values are
+/// held either way, so the take keeps its length.
+enum class LostRowFill { kInterpolate, kHold };
+
+/// Adds, at each lost time, a row that makes ResampleLinear() fill the gap
+/// as `fill` says (kInterpolate adds rows only at the ends; kHold adds a copy
+/// of the last tracked row at every lost time), and clears lost_times.
+void FillLostLiveLinkRows(LostRowFill fill, LiveLinkTake *take);
 
 /// Reads a Live Link Face CSV.  Errors name `source` and the line: a header
 /// not starting with Timecode,BlendShapeCount; a column name that is no
 /// Live Link Face column (unknown name) or repeats; a line with the wrong
 /// number of fields or a BlendShapeCount that disagrees with the header;
-/// a bad, non-increasing timecode; a value that is not a finite number.
+/// a bad, non-increasing timecode; a value that is not a finite number; a
+/// take whose every line lost tracking.  A line '<timecode>,0' (tracking
+/// lost) goes to lost_times.
 void ReadLiveLinkCsv(std::istream &is, const std::string &source,
                      double timecode_rate, LiveLinkTake *take);
 
