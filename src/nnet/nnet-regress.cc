@@ -618,7 +618,8 @@ RegressPassCounts RegressDataSets::Read(
   RegressPassCounts c = ForEachRegressUtterance(
       feats_, targets_, columns_, input_dim_, length_tolerance_, train_skip_, -1,
       [&](const std::string &key, const MatrixF &f, const MatrixF &t) {
-        if (!weights.HasKey(key)) {
+        const bool have = weights.HasKey(key);
+        if (!have) {
           // Counted and reported, not fatal per key: the pass checks totals.
           ++num_missing;
           LK_WARN << "utterance " << key << ": no frame weights in " << weights_
@@ -627,7 +628,7 @@ RegressPassCounts RegressDataSets::Read(
         tw.resize(t.rows(), t.cols() + 1);
         tw.leftCols(t.cols()) = t;
         tw.col(t.cols()).setOnes();
-        if (weights.HasKey(key)) {
+        if (have) {
           const VectorF &w = weights.Value(key);
           if (w.size() < t.rows() - length_tolerance_ || w.size() == 0)
             LK_ERR << "utterance " << key << ": " << w.size()
@@ -707,23 +708,25 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
   MaeEpochResult res;
   MatrixF x, t, out, diff;
   const int32 out_dim = nnet->OutputDim();
-  MatrixF tw;
+  VectorF w;
   auto run_batch = [&](int32 count) {
     buffer->Take(count, input_dim, &x, &t);
-    if (train && t.cols() == out_dim + 1) {
-      // Frame weights in the last column: scale each frame's gradient by its
-      // weight over the minibatch's mean weight (all zero: no step).
-      tw = t;
-      t = tw.leftCols(out_dim);
+    // Frame weights ride in a last target column (RegressDataOptions).
+    const bool weighted = t.cols() == out_dim + 1;
+    if (weighted) {
+      w = t.col(out_dim);
+      t.conservativeResize(Eigen::NoChange, out_dim);
+    }
+    if (train) {
       const MatrixF &y = nnet->Propagate(x, begin);
       ComputeMae(y, t, &res.stats, &diff);
-      const double sum = tw.col(out_dim).cast<double>().sum();
-      const float scale = sum > 0 ? static_cast<float>(tw.rows() / sum) : 0.0f;
-      for (Eigen::Index r = 0; r < diff.rows(); ++r) diff.row(r) *= tw(r, out_dim) * scale;
-      nnet->Backprop(diff, n, sgd);
-    } else if (train) {
-      const MatrixF &y = nnet->Propagate(x, begin);
-      ComputeMae(y, t, &res.stats, &diff);
+      if (weighted) {
+        // Each frame's gradient times its weight over the minibatch's mean
+        // weight (all zero: no step).
+        const double sum = w.cast<double>().sum();
+        const float scale = sum > 0 ? static_cast<float>(w.size() / sum) : 0.0f;
+        diff.array().colwise() *= w.array() * scale;
+      }
       nnet->Backprop(diff, n, sgd);
     } else {
       nnet->Feedforward(x, &out, begin);
