@@ -32,6 +32,19 @@ void BscRestGateOptions::Validate() const {
     LK_ERR << "--vad-frame-rate must be in [1, 1000], got " << frame_rate;
 }
 
+std::vector<std::pair<Eigen::Index, Eigen::Index>> UnvoicedRuns(const VectorF &voiced) {
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> runs;
+  const Eigen::Index T = voiced.size();
+  for (Eigen::Index t = 0; t < T;) {
+    if (voiced(t) > 0.5f) { ++t; continue; }
+    Eigen::Index end = t;
+    while (end < T && !(voiced(end) > 0.5f)) ++end;
+    runs.emplace_back(t, end);
+    t = end;
+  }
+  return runs;
+}
+
 void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
                      VectorF *gain) {
   opts.Validate();
@@ -45,14 +58,9 @@ void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
   // Short pauses between speech count as speech.  A pause at either end of
   // the utterance is a real rest however short it is.
   const double min_frames = opts.min_silence * opts.frame_rate;
-  for (Eigen::Index t = 0; t < T;) {
-    if (speech[t]) { ++t; continue; }
-    Eigen::Index end = t;
-    while (end < T && !speech[end]) ++end;
-    if (t > 0 && end < T && static_cast<double>(end - t) < min_frames)
-      std::fill(speech.begin() + t, speech.begin() + end, true);
-    t = end;
-  }
+  for (const auto &run : UnvoicedRuns(voiced))
+    if (run.first > 0 && run.second < T && static_cast<double>(run.second - run.first) < min_frames)
+      std::fill(speech.begin() + run.first, speech.begin() + run.second, true);
   // Distance to the nearest speech frame, forwards then backwards.
   const Eigen::Index kFar = std::numeric_limits<int32>::max() / 2;
   std::vector<Eigen::Index> dist(T, kFar);
@@ -89,6 +97,16 @@ void ApplyRestGate(const VectorF &gain, int32 tolerance, MatrixF *bsc) {
   if (T > 0 && gain.size() == 0) LK_ERR << "the voice activity is empty";
   for (Eigen::Index t = 0; t < T; ++t)
     bsc->row(t) *= gain(std::min<Eigen::Index>(t, gain.size() - 1));
+}
+
+void PostprocessBscAtRest(const BscPostprocessOptions &opts,
+                          const VectorD &scales, const VectorF &gain,
+                          int32 tolerance, const MatrixF &in, MatrixF *out) {
+  BscPostprocessOptions unclamped = opts;
+  unclamped.clamp = false;
+  PostprocessBsc(unclamped, scales, in, out);
+  ApplyRestGate(gain, tolerance, out);
+  if (opts.clamp) *out = out->cwiseMax(opts.clamp_min).cwiseMin(opts.clamp_max);
 }
 
 }  // namespace lipkit

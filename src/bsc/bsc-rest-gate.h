@@ -17,7 +17,11 @@
 #ifndef LIPKIT_BSC_BSC_REST_GATE_H_
 #define LIPKIT_BSC_BSC_REST_GATE_H_
 
+#include <utility>
+#include <vector>
+
 #include "base/types.h"
+#include "bsc/bsc-postprocess.h"
 #include "matrix/matrix-common.h"
 #include "util/options-itf.h"
 
@@ -32,6 +36,10 @@ struct BscRestGateOptions {
   void Validate() const;
 };
 
+/// Runs of pause frames of a voice activity decision (voiced(t) <= 0.5),
+/// each as [first, end) frame indices, in order.
+std::vector<std::pair<Eigen::Index, Eigen::Index>> UnvoicedRuns(const VectorF &voiced);
+
 /// Per-frame gain in [0, 1] from voiced (1 speech, 0 pause, one entry per
 /// frame; any value above 0.5 is speech).  With no voiced frame at all the
 /// gain is 0 everywhere.
@@ -42,6 +50,12 @@ void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
 /// longer than bsc (a different framing of the same audio): missing frames
 /// take its last value.  Throws otherwise.
 void ApplyRestGate(const VectorF &gain, int32 tolerance, MatrixF *bsc);
+
+/// PostprocessBsc() with the rest gate: the gain goes in after the scaling
+/// and before the clamping (so a clamped peak still falls smoothly).
+void PostprocessBscAtRest(const BscPostprocessOptions &opts,
+                          const VectorD &scales, const VectorF &gain,
+                          int32 tolerance, const MatrixF &in, MatrixF *out);
 
 }  // namespace lipkit
 

@@ -104,12 +104,7 @@ int main(int argc, char *argv[]) {
             LK_ERR << "no voice activity in " << vad_rspecifier;
           VectorF gain;
           ComputeRestGate(gate_opts, vad_reader.Value(key), &gain);
-          // The gain goes in before clamping: clamp after it as usual.
-          BscPostprocessOptions unclamped = opts;
-          unclamped.clamp = false;
-          PostprocessBsc(unclamped, scales, in, &out);
-          ApplyRestGate(gain, length_tolerance, &out);
-          if (opts.clamp) out = out.cwiseMax(opts.clamp_min).cwiseMin(opts.clamp_max);
+          PostprocessBscAtRest(opts, scales, gain, length_tolerance, in, &out);
         } else {
           PostprocessBsc(opts, scales, in, &out);
         }

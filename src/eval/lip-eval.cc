@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "bsc/bsc-rest-gate.h"
 #include "util/text-utils.h"
 
 namespace lipkit {
@@ -79,14 +80,8 @@ LipEvaluator::LipEvaluator(const LipEvalOptions &opts, const BlendshapeModel &mo
 
 std::vector<TimeInterval> VadPauses(const VectorF &voiced, double frame_rate) {
   std::vector<TimeInterval> out;
-  const Eigen::Index T = voiced.size();
-  for (Eigen::Index t = 0; t < T;) {
-    if (voiced(t) > 0.5f) { ++t; continue; }
-    Eigen::Index end = t;
-    while (end < T && !(voiced(end) > 0.5f)) ++end;
-    out.push_back({t / frame_rate, end / frame_rate});
-    t = end;
-  }
+  for (const auto &run : UnvoicedRuns(voiced))
+    out.push_back({run.first / frame_rate, run.second / frame_rate});
   return out;
 }
 
