@@ -78,12 +78,13 @@ awk -v seed="$seed" -v copies="$copies" -v pn="$noise_prob" -v pr="$reverb_prob"
       if (rand() < pt) { chain = chain " sinc 300-3400 rate 8000 rate " rate; desc = desc " telephone" }
       level = -30 + 29 * rand()
       chain = chain sprintf(" gain -n %.1f", level)
-      cmd = "sox " wav " -t wav -" chain
+      # sox -R: repeatable dither, so a copy decodes the same every time.
+      cmd = "sox -R " wav " -t wav -" chain
       if (rand() < pn && rms > 0) {
         col = colour[1 + int(3 * rand())]; snr = 5 + 25 * rand(); off = int(rate * rand())
         # The noise goes in before the level change: its SNR is to the source.
         vol = rms / (unit[col] * 10 ^ (snr / 20))
-        cmd = sprintf("sox -m -v 1 %s -v %.6g \"|sox -R -n -r %d -c 1 -b 16 -t wav - synth %ds %snoise trim %ds\" -t wav -%s",
+        cmd = sprintf("sox -R -m -v 1 %s -v %.6g \"|sox -R -n -r %d -c 1 -b 16 -t wav - synth %ds %snoise trim %ds\" -t wav -%s",
                       wav, vol, rate, samples + off, col, off, chain)
         desc = desc sprintf(" %s-noise-%.0fdB", col, snr)
       }
@@ -93,18 +94,14 @@ awk -v seed="$seed" -v copies="$copies" -v pn="$noise_prob" -v pr="$reverb_prob"
     }
   }' "$dst/.src_info"
 rm -f "$dst/.src_info"
-# Carry the per-utterance files over to the new keys, speaker files as they are.
-map() {  # <file>: each line of <file> keyed by a source utterance, once per copy
-  awk 'NR == FNR { k[$2] = k[$2] " " $1; next }
-       ($1 in k) { n = split(substr(k[$1], 2), ids, " "); for (i = 1; i <= n; i++) { $1 = ids[i]; print } }' \
-    "$dst/utt2orig" "$1"
-}
+# Carry the per-utterance files over to the new keys (utils/map_table_keys.sh),
+# speaker files as they are.
 for f in text utt2spk utt2dur phones.ctm; do
   if [ -f "$src/$f" ]; then
-    { map "$src/$f"; if [ "$keep_original" = true ]; then cat "$src/$f"; fi; } | sort -k1,1 -s > "$dst/$f"
+    "$here/map_table_keys.sh" --keep-original "$keep_original" "$dst/utt2orig" < "$src/$f" > "$dst/$f"
   fi
 done
-if [ "$keep_original" = true ]; then cat "$src/wav.scp" >> "$dst/wav.scp"; sort -o "$dst/wav.scp" "$dst/wav.scp"; fi
+if [ "$keep_original" = true ]; then cat "$src/wav.scp" >> "$dst/wav.scp"; fi
 sort -o "$dst/wav.scp" "$dst/wav.scp"; sort -o "$dst/utt2orig" "$dst/utt2orig"; sort -o "$dst/utt2augment" "$dst/utt2augment"
 [ -f "$src/spk2gender" ] && cp "$src/spk2gender" "$dst/"
 awk '{ u[$2] = u[$2] " " $1 } END { for (s in u) print s u[s] }' "$dst/utt2spk" | sort > "$dst/spk2utt"

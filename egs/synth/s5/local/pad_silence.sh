@@ -40,18 +40,18 @@ for d in "$@"; do
   # place, so a rerun pads the same way.
   awk -v seed="$seed" -v a="$min" -v b="$max" 'BEGIN { srand(seed) }
     { printf "%s %.3f %.3f\n", $1, a + (b - a) * rand(), a + (b - a) * rand() }' "$d/wav.scp" > "$d/utt2pad"
-  while read -r utt wav; do
+  # wav.scp and utt2pad have the same keys in the same order.
+  while read -r utt wav lead tail; do
     [ -f "$wav" ] || err "$wav (utterance $utt of $d/wav.scp) is not a file"
-    read -r lead tail <<< "$(awk -v u="$utt" '$1 == u { print $2, $3 }' "$d/utt2pad")"
     rate="$(soxi -r "$wav")"
     samples="$(awk -v n="$(soxi -s "$wav")" -v r="$rate" -v a="$lead" -v b="$tail" 'BEGIN { printf "%d", n + int(a * r + 0.5) + int(b * r + 0.5) }')"
     vol="$(awk -v d="$floor_db" 'BEGIN { printf "%.6g", 10 ^ (-d / 20) }')"
     off=$(( n * 997 % 16000 ))
-    sox -V1 "$wav" -p pad "$lead" "$tail" |
-      sox -m -v 1 - -v "$vol" "|sox -R -n -r $rate -c 1 -b 16 -t wav - synth $(( samples + off ))s pinknoise trim ${off}s" \
+    sox -R -V1 "$wav" -p pad "$lead" "$tail" |
+      sox -R -m -v 1 - -v "$vol" "|sox -R -n -r $rate -c 1 -b 16 -t wav - synth $(( samples + off ))s pinknoise trim ${off}s" \
         -b 16 "$wav.pad.wav" && mv "$wav.pad.wav" "$wav" || err "sox could not pad $wav"
     n=$((n + 1))
-  done < "$d/wav.scp"
+  done < <(paste -d' ' "$d/wav.scp" <(cut -d' ' -f2,3 "$d/utt2pad"))
   awk 'NR == FNR { l[$1] = $2; t[$1] = $3; next } { printf "%s %.6f\n", $1, $2 + l[$1] + t[$1] }' \
     "$d/utt2pad" "$d/utt2dur" > "$d/utt2dur.new"
   # The tail's SIL starts where the last phone ends (the CTM's times have
