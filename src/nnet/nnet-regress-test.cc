@@ -136,6 +136,40 @@ TEST(MakeRegressorBody, RandomInitReinitialisesAndTrainsEverything) {
   EXPECT_NEAR(var, 1.0 / 8, 0.08);
 }
 
+TEST(MakeRegressorBody, ContextSplicesTheBottleneck) {
+  Nnet<BaseFloat> am = FromProto(kAmProto), plain, body;
+  RegressorOptions opts;
+  MakeRegressorBody(am, opts, &plain);
+  opts.context = "-2,0,3";
+  MakeRegressorBody(am, opts, &body);
+  ASSERT_EQ(body.NumComponents(), 10);
+  EXPECT_STREQ(body.GetComponent(9).Type(), "<Splice>");
+  EXPECT_EQ(body.OutputDim(), 12);
+  EXPECT_EQ(body.FrameLocalBegin(), 10);  // the cache holds the context
+  GaussRandom rng(4);
+  MatrixF f(8, 6), bn, out;
+  for (Eigen::Index r = 0; r < f.rows(); r++)
+    for (Eigen::Index c = 0; c < f.cols(); c++) f(r, c) = rng.Next();
+  plain.Feedforward(f, &bn);
+  body.Feedforward(f, &out);
+  const int32 offsets[] = {-2, 0, 3};
+  for (int32 t = 0; t < 8; t++)
+    for (int32 j = 0; j < 3; j++) {
+      const int32 s = std::min(std::max(t + offsets[j], 0), 7);
+      EXPECT_EQ(out.block(t, 4 * j, 1, 4), bn.row(s)) << t << " " << j;
+    }
+  for (const char *bad : {"", "0,0", "1,-1", "a", "-200,0", "0,"}) {
+    opts.context = bad;
+    EXPECT_THROW(MakeRegressorBody(am, opts, &body), Error) << bad;
+  }
+  opts.context = "-1,0,1";
+  opts.unfreeze_top = 1;  // would train below a whole-utterance component
+  EXPECT_THROW(opts.Validate(), Error);
+  opts.unfreeze_top = 0;
+  opts.random_init = true;
+  EXPECT_THROW(opts.Validate(), Error);
+}
+
 std::string WriteTemp(const std::string &name, const std::string &text) {
   std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
@@ -408,6 +442,48 @@ TEST(TrainMaeNewbob, HeadRecoversAKnownLinearMap) {
   EXPECT_LT((head.weights() - s.map).cwiseAbs().maxCoeff(), 0.02)
       << head.weights() << "\nvs\n" << s.map;
   EXPECT_LT((head.bias() - s.offset).cwiseAbs().maxCoeff(), 0.02);
+}
+
+// Targets that no linear map of the bottleneck gives (|x0| + |x1|): the
+// head with a hidden SELU layer must fit them far better than the linear one.
+TEST(TrainMaeNewbob, HiddenHeadFitsWhatALinearHeadCannot) {
+  Nnet<BaseFloat> am = FromProto(
+      "<AffineTransform> <InputDim> 4 <OutputDim> 8\n<Selu>\n"
+      "<LinearTransform> <OutputDim> 4\n"
+      "<AffineTransform> <OutputDim> 8\n<Softmax>\n", 3);
+  auto held_out_mae = [&](int32 hidden) {
+    Nnet<BaseFloat> nnet;
+    MakeRegressorBody(am, RegressorOptions(), &nnet);
+    RegressCache train(1 << 26, ""), heldout(1 << 26, "");
+    TargetMedian median;
+    GaussRandom data_rng(17);
+    for (int32 u = 0; u < 24; u++) {
+      MatrixF f(100, 4), bn;
+      for (Eigen::Index r = 0; r < f.rows(); r++)
+        for (Eigen::Index c = 0; c < f.cols(); c++) f(r, c) = data_rng.Next();
+      nnet.Feedforward(f, &bn);
+      MatrixF t(100, 1);
+      t.col(0) = bn.col(0).cwiseAbs() + bn.col(1).cwiseAbs();
+      (u < 20 ? train : heldout).Add("u" + std::to_string(u), bn, t);
+      if (u < 20) median.Add(t);
+    }
+    const int32 begin = nnet.NumComponents();
+    if (hidden > 0) AppendHeadHiddenLayer(hidden, 5, &nnet);
+    VectorF bias;
+    median.Get(&bias);
+    AppendRegressionHead(bias, 0.0, 1, &nnet);
+    MaeTrainOptions opts = SyntheticOptions();
+    opts.learn_rate = 0.05;
+    NewbobOptions newbob;
+    newbob.max_iters = 30;
+    TrainMaeNewbob(PassOf(train), PassOf(heldout), opts, newbob, "", begin,
+                   &nnet);
+    return RunMaeEpoch(PassOf(heldout), false, opts, 0, 0, 0, begin, &nnet)
+        .stats.Mae();
+  };
+  const double linear = held_out_mae(0), hidden = held_out_mae(16);
+  EXPECT_LT(hidden, 0.5 * linear) << "linear " << linear << ", hidden "
+                                  << hidden;
 }
 
 TEST(TrainMaeNewbob, OnlyTrainableComponentsChange) {

@@ -59,6 +59,13 @@ void RegressorOptions::Register(OptionsItf *opts) {
   opts->Register("head-param-stddev", &head_param_stddev,
                  "Standard deviation of the head's initial weights (0: zero "
                  "weights, bias = median of the training targets)");
+  opts->Register("context", &context,
+                 "Frames of the bottleneck the head sees, comma-separated "
+                 "offsets (e.g. -8,-4,0,4,8); 0: the current frame only (the "
+                 "paper's)");
+  opts->Register("head-hidden-dim", &head_hidden_dim,
+                 "Units of a hidden SELU layer in the head; 0: a linear head "
+                 "(the paper's)");
 }
 
 void RegressorOptions::Validate() const {
@@ -70,13 +77,22 @@ void RegressorOptions::Validate() const {
            << "apply";
   if (!(head_param_stddev >= 0))
     LK_ERR << "--head-param-stddev must be >= 0";
+  if (head_hidden_dim < 0 || head_hidden_dim > 65536)
+    LK_ERR << "--head-hidden-dim must be in [0, 65536], got "
+           << head_hidden_dim;
+  if (ParseContextOffsets(context).size() > 1 &&
+      (random_init || unfreeze_top > 0))
+    LK_ERR << "--context=" << context << " splices the bottleneck's output, "
+           << "so the layers below it stay frozen; it cannot be combined "
+           << "with --random-init or --unfreeze-top";
 }
 
 std::string RegressorOptions::ToString() const {
   std::ostringstream os;
   os << "--cut-at=" << cut_at << " --unfreeze-top=" << unfreeze_top
      << " --random-init=" << (random_init ? "true" : "false")
-     << " --seed=" << seed << " --head-param-stddev=" << head_param_stddev;
+     << " --seed=" << seed << " --head-param-stddev=" << head_param_stddev
+     << " --context=" << context << " --head-hidden-dim=" << head_hidden_dim;
   return os.str();
 }
 
@@ -126,6 +142,23 @@ void RandomizeParams(uint32 seed, Nnet<BaseFloat> *nnet) {
   }
 }
 
+std::vector<int32> ParseContextOffsets(const std::string &context) {
+  std::vector<std::string> fields;
+  SplitStringToVector(context, ",", false, &fields);
+  std::vector<int32> offsets;
+  for (const std::string &f : fields) {
+    int32 o = 0;
+    if (!ConvertStringToInteger(f, &o) || o < -100 || o > 100 ||
+        (!offsets.empty() && o <= offsets.back()))
+      LK_ERR << "--context expects increasing comma-separated frame offsets "
+             << "within +-100, such as -8,-4,0,4,8; got '" << context << "'";
+    offsets.push_back(o);
+  }
+  if (offsets.empty())
+    LK_ERR << "--context is empty; give 0 for the current frame only";
+  return offsets;
+}
+
 void MakeRegressorBody(const Nnet<BaseFloat> &am, const RegressorOptions &opts,
                        Nnet<BaseFloat> *body) {
   opts.Validate();
@@ -173,6 +206,35 @@ void MakeRegressorBody(const Nnet<BaseFloat> &am, const RegressorOptions &opts,
              << body->GetComponent(c).Type() << ")";
       left--;
     }
+  const std::vector<int32> offsets = ParseContextOffsets(opts.context);
+  if (offsets.size() > 1 || offsets[0] != 0) {
+    const int32 d = body->OutputDim();
+    std::unique_ptr<SpliceComponent<BaseFloat>> splice(
+        new SpliceComponent<BaseFloat>(d, d));
+    splice->SetOffsets(offsets);
+    body->AppendComponent(std::move(splice));
+    LK_LOG << "Context: the head sees the bottleneck at frame offsets "
+           << opts.context << " (dim " << body->OutputDim() << ")";
+  }
+}
+
+void AppendHeadHiddenLayer(int32 dim, uint32 seed, Nnet<BaseFloat> *nnet) {
+  if (dim <= 0) LK_ERR << "A hidden layer needs >= 1 unit, got " << dim;
+  const int32 in = nnet->OutputDim();
+  std::unique_ptr<AffineComponent<BaseFloat>> affine(
+      new AffineComponent<BaseFloat>(in, dim, true));
+  MatrixF *w = affine->mutable_weights();
+  w->resize(dim, in);
+  GaussRandom rng(seed);
+  const double stddev = 1.0 / std::sqrt(static_cast<double>(in));
+  for (Eigen::Index i = 0; i < w->rows(); i++)
+    for (Eigen::Index j = 0; j < w->cols(); j++)
+      (*w)(i, j) = static_cast<BaseFloat>(stddev * rng.Next());
+  affine->mutable_bias()->setZero(dim);
+  affine->SetFrozen(false);
+  nnet->AppendComponent(std::move(affine));
+  nnet->AppendComponent(std::unique_ptr<Component<BaseFloat>>(
+      new SeluComponent<BaseFloat>(dim, dim)));
 }
 
 void AppendRegressionHead(const VectorF &bias, double stddev, uint32 seed,

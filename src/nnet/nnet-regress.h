@@ -48,6 +48,14 @@ struct RegressorOptions {
   /// weights, so the initial model predicts the median of the training
   /// targets (its bias), the best constant under MAE.
   double head_param_stddev = 0.0;
+  /// Frames of the bottleneck the head sees, as comma-separated offsets
+  /// ("-8,-4,0,4,8"); "0" (the paper's) sees the current frame only.  More
+  /// than one offset appends a frozen <Splice> after the bottleneck: a
+  /// linear head on it is a temporal filter over the bottleneck features.
+  std::string context = "0";
+  /// Units of a hidden SELU layer between the bottleneck (or its context)
+  /// and the output layer; 0 (the paper's) makes the head linear.
+  int32 head_hidden_dim = 0;
   void Register(OptionsItf *opts);
   void Validate() const;
   std::string ToString() const;
@@ -62,12 +70,19 @@ struct RegressorOptions {
 /// Returns its index; throws, saying why, if there is none.
 int32 FindBottleneck(const Nnet<BaseFloat> &am);
 
+/// Parses RegressorOptions::context ("-4,0,4"): distinct integers in
+/// increasing order, each within +-100 frames.  Throws, quoting the string.
+std::vector<int32> ParseContextOffsets(const std::string &context);
+
 /// Builds the regressor body: components [0, cut_at] of `am` (cut_at < 0:
 /// FindBottleneck()), every one frozen; or with opts.random_init, every
 /// component with parameters re-initialised (RandomizeParams()) and left
 /// trainable; otherwise opts.unfreeze_top components with parameters from
-/// the top down are unfrozen.  Logs what was cut.  Throws if cut_at is out
-/// of range or unfreeze_top exceeds the trainable components available.
+/// the top down are unfrozen.  With more than one opts.context offset a
+/// <Splice> of those offsets follows the bottleneck (the layers below it
+/// then stay frozen: whole-utterance components are computed once).  Logs
+/// what was cut.  Throws if cut_at is out of range or unfreeze_top exceeds
+/// the trainable components available.
 void MakeRegressorBody(const Nnet<BaseFloat> &am, const RegressorOptions &opts,
                        Nnet<BaseFloat> *body);
 
@@ -81,6 +96,11 @@ void RandomizeParams(uint32 seed, Nnet<BaseFloat> *nnet);
 /// from `seed`, bias `bias`, trainable.
 void AppendRegressionHead(const VectorF &bias, double stddev, uint32 seed,
                           Nnet<BaseFloat> *nnet);
+
+/// Appends a hidden layer to the head: an <AffineTransform> from the
+/// network's output dim to `dim`, weights N(0, 1/fan-in) (LeCun's, for
+/// SELU) from `seed`, bias 0, trainable, then a <Selu>.
+void AppendHeadHiddenLayer(int32 dim, uint32 seed, Nnet<BaseFloat> *nnet);
 
 /// Index of the lowest trainable (updatable and not frozen) component;
 /// NumComponents() if there is none.

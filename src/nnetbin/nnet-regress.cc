@@ -26,7 +26,9 @@ int main(int argc, char *argv[]) {
         "columns and train it with mean absolute error by minibatch SGD and\n"
         "the newbob schedule on held-out MAE (--unfreeze-top=k also trains\n"
         "the k layers below the head; --random-init=true re-initialises and\n"
-        "trains every layer: the baseline).  The frozen part's outputs are\n"
+        "trains every layer: the baseline; --context=-8,-4,0,4,8 shows the\n"
+        "head the bottleneck of those frames, --head-hidden-dim=N puts a\n"
+        "SELU layer in it).  The frozen part's outputs are\n"
         "computed once and cached (--cache-mb, spill to --cache-dir).\n"
         "Targets are float matrices, one row per feature frame.\n"
         "\n"
@@ -98,6 +100,8 @@ int main(int argc, char *argv[]) {
       LK_ERR << "The targets have " << bias.size() << " columns but "
              << target_names << " names " << names.size()
              << "; give --target-columns";
+    if (reg.head_hidden_dim > 0)
+      AppendHeadHiddenLayer(reg.head_hidden_dim, reg.seed + 2, &nnet);
     AppendRegressionHead(bias, reg.head_param_stddev, reg.seed + 1, &nnet);
     LK_LOG << "Regression head: " << nnet.DimAt(nnet.NumComponents() - 1)
            << " -> " << nnet.OutputDim() << " (initial bias: the training "
