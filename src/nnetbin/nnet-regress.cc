@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <string>
 
 #include "base/log.h"
 #include "nnet/nnet-math.h"
@@ -79,10 +80,13 @@ int main(int argc, char *argv[]) {
     // Everything below the lowest trainable component is fixed: the passes
     // deliver its output.
     const int32 begin = std::max(FirstTrainable(nnet), nnet.FrameLocalBegin());
-    LK_LOG << "Training components " << begin << ".." << nnet.NumComponents()
-           << " (the head is component " << nnet.NumComponents()
-           << ") on the output of components 0.." << begin - 1 << ", dim "
-           << nnet.DimAt(begin);
+    const int32 head_begin = nnet.NumComponents(),
+                head_end = head_begin + (reg.head_hidden_dim > 0 ? 2 : 0);
+    LK_LOG << "Training components " << begin << ".." << head_end
+           << " (the head is component "
+           << (head_end > head_begin ? std::to_string(head_begin) + ".." : "")
+           << head_end << ") on the output of components 0.." << begin - 1
+           << ", dim " << nnet.DimAt(begin);
     LK_LOG << "Options: " << reg.ToString() << " " << opts.ToString() << " "
            << newbob.ToString() << " " << data_opts.ToString() << " "
            << io.ToString() << " ("
@@ -103,8 +107,11 @@ int main(int argc, char *argv[]) {
     if (reg.head_hidden_dim > 0)
       AppendHeadHiddenLayer(reg.head_hidden_dim, reg.seed + 2, &nnet);
     AppendRegressionHead(bias, reg.head_param_stddev, reg.seed + 1, &nnet);
-    LK_LOG << "Regression head: " << nnet.DimAt(nnet.NumComponents() - 1)
-           << " -> " << nnet.OutputDim() << " (initial bias: the training "
+    LK_LOG << "Regression head: " << nnet.DimAt(head_begin) << " -> "
+           << (reg.head_hidden_dim > 0
+                   ? std::to_string(reg.head_hidden_dim) + " (SELU) -> "
+                   : "")
+           << nnet.OutputDim() << " (initial bias: the training "
            << "targets' median)";
     MaeEpochObjective objective(data.Train(), data.HeldOut(), opts, begin);
     RunTrainer(io, NewbobSchedule(newbob, opts.learn_rate, data.TrainFrames()),
