@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "base/log.h"
 #include "matrix/table-types.h"
 
@@ -99,4 +101,58 @@ TEST(ComputeVadEnergy, RealSpeechHasVoicedAndUnvoicedFrames) {
 }
 
 }  // namespace
+// Posteriors over 3 pdfs, pdf 0 the only silence one.
+MatrixF Posteriors(const std::vector<float> &sil) {
+  MatrixF m(sil.size(), 3);
+  for (size_t t = 0; t < sil.size(); ++t) {
+    m(t, 0) = sil[t];
+    m(t, 1) = 0.75f * (1.0f - sil[t]);
+    m(t, 2) = 0.25f * (1.0f - sil[t]);
+  }
+  return m;
+}
+
+TEST(ComputeVadPosteriors, ThresholdOnTheWindowedSilenceMass) {
+  const std::vector<bool> is_sil = {true, false, false};
+  const MatrixF post = Posteriors({1, 1, 0.9f, 0.2f, 0, 0, 0.6f, 0, 0, 1, 1});
+  VadPosteriorOptions opts;
+  opts.window = 1;
+  VectorF voiced, mass;
+  ComputeVadPosteriors(opts, post, is_sil, &voiced, &mass);
+  std::vector<float> want = {0, 0, 0, 1, 1, 1, 0, 1, 1, 0, 0};
+  ASSERT_EQ(voiced.size(), 11);
+  for (int t = 0; t < 11; ++t) EXPECT_EQ(voiced(t), want[t]) << t;
+  EXPECT_FLOAT_EQ(mass(2), 0.9f);
+  // A window of 3 averages the isolated 0.6 away ((0 + 0.6 + 0) / 3) and
+  // keeps the ends' means over the frames there are ((1 + 1) / 2).
+  opts.window = 3;
+  ComputeVadPosteriors(opts, post, is_sil, &voiced, &mass);
+  want = {0, 0, 0, 1, 1, 1, 1, 1, 1, 0, 0};
+  for (int t = 0; t < 11; ++t) EXPECT_EQ(voiced(t), want[t]) << t;
+  EXPECT_NEAR(mass(6), 0.2f, 1e-6);
+  EXPECT_NEAR(mass(0), 1.0f, 1e-6);
+  EXPECT_NEAR(mass(3), (0.9f + 0.2f + 0.0f) / 3, 1e-6);
+  opts.silence_threshold = 0.95f;  // only frames 0, 9, 10 reach it
+  ComputeVadPosteriors(opts, post, is_sil, &voiced);
+  EXPECT_EQ(voiced.sum(), 8.0f);
+}
+
+TEST(ComputeVadPosteriors, RejectsWhatIsNotAPosteriorMatrix) {
+  VadPosteriorOptions opts;
+  VectorF voiced;
+  MatrixF post = Posteriors({1, 0, 0});
+  EXPECT_THROW(ComputeVadPosteriors(opts, post, {true, false}, &voiced), Error);
+  post(1, 2) = -2.3f;  // a log-posterior
+  EXPECT_THROW(ComputeVadPosteriors(opts, post, {true, false, false}, &voiced),
+               Error);
+  post(1, 2) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(ComputeVadPosteriors(opts, post, {true, false, false}, &voiced),
+               Error);
+  opts.window = 4;
+  EXPECT_THROW(opts.Validate(), Error);
+  opts.window = 5;
+  opts.silence_threshold = 1.0f;
+  EXPECT_THROW(opts.Validate(), Error);
+}
+
 }  // namespace lipkit

@@ -3,7 +3,9 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "feat/voice-activity-detection.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "base/log.h"
 
@@ -68,6 +70,56 @@ void ComputeVadEnergy(const VadEnergyOptions &opts, const MatrixF &feats,
       if (feats(t2, 0) > threshold) ++num;
     }
     (*voiced)(t) = num >= den * opts.vad_proportion_threshold ? 1.0f : 0.0f;
+  }
+}
+
+void VadPosteriorOptions::Register(OptionsItf *opts) {
+  opts->Register("silence-threshold", &silence_threshold,
+                 "A frame is unvoiced when its averaged posterior mass on "
+                 "silence is at least this (in (0, 1))");
+  opts->Register("window", &window,
+                 "Frames (odd) over which the silence mass is averaged, "
+                 "centred on each frame");
+}
+
+void VadPosteriorOptions::Validate() const {
+  if (!(silence_threshold > 0.0f && silence_threshold < 1.0f))
+    LK_ERR << "--silence-threshold must be in (0, 1), got "
+           << silence_threshold;
+  if (window < 1 || window % 2 == 0 || window > 1001)
+    LK_ERR << "--window must be odd and in [1, 1001], got " << window;
+}
+
+void ComputeVadPosteriors(const VadPosteriorOptions &opts,
+                          const MatrixF &posteriors,
+                          const std::vector<bool> &is_silence, VectorF *voiced,
+                          VectorF *silence) {
+  opts.Validate();
+  const Eigen::Index T = posteriors.rows(), P = posteriors.cols();
+  if (static_cast<size_t>(P) != is_silence.size())
+    LK_ERR << "the posteriors have " << P << " columns (pdfs), the model "
+           << is_silence.size();
+  std::vector<double> mass(T, 0.0), prefix(T + 1, 0.0);
+  for (Eigen::Index t = 0; t < T; t++) {
+    for (Eigen::Index p = 0; p < P; p++) {
+      const float v = posteriors(t, p);
+      if (!std::isfinite(v) || v < 0.0f || v > 1.001f)
+        LK_ERR << "frame " << t << ", pdf " << p << ": posterior " << v
+               << " is not a probability (give the softmax output, not "
+               << "log-posteriors)";
+      if (is_silence[p]) mass[t] += v;
+    }
+    prefix[t + 1] = prefix[t] + mass[t];
+  }
+  voiced->resize(T);
+  if (silence) silence->resize(T);
+  const Eigen::Index h = opts.window / 2;
+  for (Eigen::Index t = 0; t < T; t++) {
+    const Eigen::Index a = std::max<Eigen::Index>(0, t - h),
+                       b = std::min<Eigen::Index>(T, t + h + 1);
+    const double avg = (prefix[b] - prefix[a]) / static_cast<double>(b - a);
+    (*voiced)(t) = avg < opts.silence_threshold ? 1.0f : 0.0f;
+    if (silence) (*silence)(t) = static_cast<float>(avg);
   }
 }
 

@@ -156,6 +156,25 @@ TEST(TransitionModel, RoundTripAndMleUpdate) {
   }
 }
 
+TEST(SilencePdfs, FlagsThePdfsOfSilencePhonesOnly) {
+  TransitionModel tm = MakeModel();  // pdfs 0..8: phones 1..3; 9..13: phone 4
+  int32 shared = -1;
+  std::vector<bool> sil = SilencePdfs(tm, {4}, &shared);
+  ASSERT_EQ(sil.size(), 14u);
+  for (int32 p = 0; p < 14; p++) EXPECT_EQ(sil[p], p >= 9) << p;
+  EXPECT_EQ(shared, 0);
+  sil = SilencePdfs(tm, {2, 4});
+  for (int32 p = 0; p < 14; p++) EXPECT_EQ(sil[p], p >= 9 || (p >= 3 && p < 6)) << p;
+  // A pdf that a silence and a speech phone share counts as speech.
+  HmmTopology topo = MakeStandardTopology({1, 2}, {});
+  TransitionModel shared_tm(topo, {{1, 0, 0}, {1, 1, 1}, {1, 2, 2},
+                                   {2, 0, 0}, {2, 1, 3}, {2, 2, 4}});
+  sil = SilencePdfs(shared_tm, {1}, &shared);
+  EXPECT_EQ(sil, std::vector<bool>({false, true, true, false, false}));
+  EXPECT_EQ(shared, 1);
+  EXPECT_THROW(SilencePdfs(tm, {7}), Error);  // not a phone of the model
+}
+
 TEST(ContextDependency, MonophoneTreeRoundTrip) {
   ContextDependency ctx =
       MonophoneContextDependency({{1}, {2, 3}}, {0, 3, 3, 5});

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "base/log.h"
 #include "matrix/kaldi-matrix.h"
@@ -282,6 +283,31 @@ bool SplitToPhones(const TransitionModel &trans_model,
     return false;
   }
   return true;
+}
+
+std::vector<bool> SilencePdfs(const TransitionModel &trans_model,
+                              const std::vector<int32> &silence_phones,
+                              int32 *num_shared) {
+  const std::vector<int32> &phones = trans_model.GetPhones();
+  for (int32 p : silence_phones)
+    if (!std::binary_search(phones.begin(), phones.end(), p))
+      LK_ERR << "silence phone " << p << " is not a phone of the model's "
+             << "topology";
+  const std::set<int32> sil(silence_phones.begin(), silence_phones.end());
+  const int32 P = trans_model.NumPdfs();
+  std::vector<char> used_sil(P, 0), used_other(P, 0);
+  for (int32 ts = 1; ts <= trans_model.NumTransitionStates(); ts++) {
+    const TransitionModel::Tuple &tu = trans_model.TransitionStateToTuple(ts);
+    (sil.count(tu.phone) ? used_sil : used_other)[tu.pdf] = 1;
+  }
+  std::vector<bool> is_sil(P, false);
+  int32 shared = 0;
+  for (int32 p = 0; p < P; p++) {
+    is_sil[p] = used_sil[p] && !used_other[p];
+    if (used_sil[p] && used_other[p]) shared++;
+  }
+  if (num_shared) *num_shared = shared;
+  return is_sil;
 }
 
 }  // namespace lipkit

@@ -115,6 +115,16 @@ class TransitionModel {
   int32 num_pdfs_ = 0;
 };
 
+/// Which pdfs model silence: flags, one per pdf, true where every
+/// transition-state using the pdf belongs to one of `silence_phones` (with a
+/// tree whose silence phones have their own roots, as Kaldi's recipes build
+/// it, each silence pdf is used by silence phones only).  *num_shared gets
+/// the number of pdfs used by silence and non-silence phones alike (flagged
+/// false) if not null.  Throws if a silence phone is not in the topology.
+std::vector<bool> SilencePdfs(const TransitionModel &trans_model,
+                              const std::vector<int32> &silence_phones,
+                              int32 *num_shared = nullptr);
+
 /// Splits an alignment into phone instances: each run ends at a transition
 /// into the phone's final state.  Returns false (leaving a partial result)
 /// if the alignment is not a sequence of whole phones.
