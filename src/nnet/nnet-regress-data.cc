@@ -98,6 +98,34 @@ void ResolveTargetColumns(const std::string &spec, const std::string &names_file
     LK_ERR << "--target-columns selects a column twice";
 }
 
+std::vector<int32> ResolveWeightedColumns(const std::string &spec,
+                                          const std::vector<std::string> &names,
+                                          int32 num_columns) {
+  std::vector<std::string> fields;
+  SplitStringToVector(spec, ",", true, &fields);
+  std::vector<int32> cols;
+  for (const std::string &f : fields) {
+    int32 c = -1;
+    if (!ConvertStringToInteger(f, &c)) {
+      auto it = std::find(names.begin(), names.end(), f);
+      if (it == names.end())
+        LK_ERR << "--frame-weight-columns: '" << f << "' is not one of the "
+               << "learned columns" << (names.empty() ? " (give indices: the "
+               "columns have no names)" : "");
+      c = static_cast<int32>(it - names.begin());
+    }
+    if (c < 0 || c >= num_columns)
+      LK_ERR << "--frame-weight-columns: column " << f << " is out of range "
+             << "(the network has " << num_columns << " outputs)";
+    if (std::find(cols.begin(), cols.end(), c) != cols.end())
+      LK_ERR << "--frame-weight-columns: '" << f << "' is given twice";
+    cols.push_back(c);
+  }
+  if (cols.empty()) LK_ERR << "--frame-weight-columns names no column";
+  std::sort(cols.begin(), cols.end());
+  return cols;
+}
+
 std::string PrepareRegressUtterance(const std::string &key, int32 input_dim,
                                     const std::vector<int32> &columns,
                                     int32 num_target_cols,

@@ -31,6 +31,15 @@ void ResolveTargetColumns(const std::string &spec, const std::string &names_file
                           std::vector<int32> *columns,
                           std::vector<std::string> *names);
 
+/// The output columns named by `spec` (--frame-weight-columns): comma-
+/// separated names, looked up in `names` (the learned columns' names, in
+/// output order), or 0-based indices below `num_columns`.  Returns them
+/// sorted; throws, naming the entry, on an unknown name, an index out of
+/// range or a repeat.
+std::vector<int32> ResolveWeightedColumns(const std::string &spec,
+                                          const std::vector<std::string> &names,
+                                          int32 num_columns);
+
 /// Checks one utterance and brings it to the form training uses: features
 /// of `input_dim` columns, finite; targets finite, with the selected
 /// `columns` (empty: all, and then `num_target_cols` columns if it is > 0);
@@ -120,6 +129,10 @@ class RegressCache {
 /// minibatch's mean gradient (see ComputeMae()).
 struct MaeTrainOptions : FrameSgdOptions {
   MaeTrainOptions() : FrameSgdOptions(0.02, 0.9, 2) {}
+  /// The output columns whose gradients the frame weights scale (indices
+  /// into the network's outputs; empty: every column).  Set by the program
+  /// from --frame-weight-columns, which names them.
+  std::vector<int32> weighted_columns;
   void Register(OptionsItf *opts) {
     FrameSgdOptions::Register(
         opts, "Learning rate (of the minibatch's mean MAE gradient)", false);

@@ -578,6 +578,54 @@ TEST(TrainMaeNewbob, FrameWeightsLeaveZeroWeightFramesOut) {
   EXPECT_GT(without, 5 * with) << "weighted " << with << ", unweighted " << without;
 }
 
+// Zero weights on every frame, applied to output column 1 only: that row
+// of the head and its bias stay where they started, the other rows learn.
+TEST(TrainMaeNewbob, FrameWeightsScaleOnlyTheWeightedColumns) {
+  Synthetic s;
+  MakeSynthetic(&s, RegressorOptions());
+  RegressCache zero(1 << 26, "");
+  int32 u = 0;
+  s.train.ForEach(0, [&](const MatrixF &x, const MatrixF &t) {
+    MatrixF tw(t.rows(), t.cols() + 1);
+    tw.leftCols(t.cols()) = t;
+    tw.col(t.cols()).setZero();
+    zero.Add("u" + std::to_string(u++), x, tw);
+  });
+  zero.Finish();
+  MaeTrainOptions opts = SyntheticOptions();
+  opts.weighted_columns = {1};
+  NewbobOptions newbob;
+  newbob.max_iters = 5;
+  const auto head = [&]() -> const UpdatableComponent<BaseFloat> & {
+    return static_cast<const UpdatableComponent<BaseFloat> &>(
+        s.nnet.GetComponent(s.nnet.NumComponents() - 1));
+  };
+  const MatrixF w0 = head().weights();
+  const VectorF b0 = head().bias();
+  TrainMaeNewbob(PassOf(zero), PassOf(s.heldout), opts, newbob, "", s.begin,
+                 &s.nnet);
+  EXPECT_EQ(head().weights().row(1), w0.row(1));
+  EXPECT_EQ(head().bias()(1), b0(1));
+  EXPECT_GT((head().weights().row(0) - w0.row(0)).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_GT((head().weights().row(2) - w0.row(2)).cwiseAbs().maxCoeff(), 1e-3);
+  opts.weighted_columns = {3};  // the head has 3 outputs
+  EXPECT_THROW(RunMaeEpoch(PassOf(zero), true, opts, 0.1, 1, 0, s.begin, &s.nnet),
+               Error);
+}
+
+TEST(ResolveWeightedColumns, NamesAndIndicesOfTheLearnedColumns) {
+  const std::vector<std::string> names = {"jawOpen", "mouthClose", "mouthPucker"};
+  EXPECT_EQ(ResolveWeightedColumns("mouthPucker,mouthClose", names, 3),
+            std::vector<int32>({1, 2}));
+  EXPECT_EQ(ResolveWeightedColumns("0,mouthPucker", names, 3),
+            std::vector<int32>({0, 2}));
+  EXPECT_EQ(ResolveWeightedColumns("2", {}, 3), std::vector<int32>({2}));
+  EXPECT_THROW(ResolveWeightedColumns("mouthSmileLeft", names, 3), Error);
+  EXPECT_THROW(ResolveWeightedColumns("3", names, 3), Error);
+  EXPECT_THROW(ResolveWeightedColumns("1,mouthClose", names, 3), Error);
+  EXPECT_THROW(ResolveWeightedColumns(",", names, 3), Error);
+}
+
 // --frame-weights: the training pass carries each frame's weight as one more
 // target column, the held-out pass does not; a negative weight is an error
 // naming the key, the frame and the table.

@@ -51,7 +51,12 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
         // weight (all zero: no step).
         const double sum = w.cast<double>().sum();
         const float scale = sum > 0 ? static_cast<float>(w.size() / sum) : 0.0f;
-        diff.array().colwise() *= w.array() * scale;
+        if (opts.weighted_columns.empty()) {
+          diff.array().colwise() *= w.array() * scale;
+        } else {
+          for (int32 c : opts.weighted_columns)
+            diff.col(c).array() *= w.array() * scale;
+        }
       }
       nnet->Backprop(diff, n, sgd);
     } else {
@@ -60,6 +65,10 @@ MaeEpochResult RunMaeEpoch(const RegressPass &pass, bool train,
     }
     progress.Update(res.stats.num_frames);
   };
+  for (int32 c : opts.weighted_columns)
+    if (c < 0 || c >= out_dim)
+      LK_ERR << "Weighted column " << c << " is not an output column (the "
+             << "network has " << out_dim << ")";
   pass(train ? seed : 0, [&](const MatrixF &inputs, const MatrixF &targets) {
     if (inputs.cols() != nnet->DimAt(begin))
       LK_ERR << "Training inputs have dim " << inputs.cols()

@@ -47,8 +47,9 @@ struct MaeEpochResult {
 /// of components [begin, end) on MAE; otherwise evaluation in order.  Targets
 /// with one column more than the network's output carry frame weights in
 /// that column (RegressDataOptions::frame_weights): each frame's gradient is
-/// scaled by its weight over the minibatch's mean weight; the MAE reported
-/// is unweighted.  Every
+/// scaled by its weight over the minibatch's mean weight, in every output
+/// column or only in opts.weighted_columns; the MAE reported is
+/// unweighted.  Every
 /// component below `begin` must be frozen or parameter-free (the pass
 /// supplies their output).  `expected_frames` (0 if unknown) gives progress
 /// lines an ETA.

@@ -56,6 +56,11 @@ int main(int argc, char *argv[]) {
     po.Register("target-names", &target_names,
                 "Names of the target matrices' columns, one per line (e.g. "
                 "conf/bsc_names_51.txt), for names in --target-columns");
+    std::string frame_weight_columns;
+    po.Register("frame-weight-columns", &frame_weight_columns,
+                "Target columns whose gradients --frame-weights scales, as "
+                "names or indices among the learned columns (e.g. "
+                "mouthClose,mouthPressLeft); empty: all");
     po.Read(argc, argv);
     if (po.NumArgs() != 4) {
       po.PrintUsage();
@@ -107,6 +112,15 @@ int main(int argc, char *argv[]) {
     if (reg.head_hidden_dim > 0)
       AppendHeadHiddenLayer(reg.head_hidden_dim, reg.seed + 2, &nnet);
     AppendRegressionHead(bias, reg.head_param_stddev, reg.seed + 1, &nnet);
+    if (!frame_weight_columns.empty()) {
+      if (data_opts.frame_weights.empty())
+        LK_ERR << "--frame-weight-columns needs --frame-weights";
+      opts.weighted_columns =
+          ResolveWeightedColumns(frame_weight_columns, names, bias.size());
+      LK_LOG << "Frame weights scale " << opts.weighted_columns.size()
+             << " of " << bias.size() << " columns (" << frame_weight_columns
+             << ")";
+    }
     LK_LOG << "Regression head: " << nnet.DimAt(head_begin) << " -> "
            << (reg.head_hidden_dim > 0
                    ? std::to_string(reg.head_hidden_dim) + " (SELU) -> "
