@@ -30,15 +30,17 @@
 #      ground truth from the phone timings rendered to RGB-D and fitted
 #      (local/make_av_corpus.sh): fitted labels for training
 #   7  regressors: the AM cut at its bottleneck plus a linear head trained
-#      with MAE (nnet-regress), the same network from a random start, the
-#      AM with its top two layers fine-tuned with the head, and the paper's
-#      system trained with more weight on the frames where the labels close
-#      the lips in speech (p, b, m)
+#      with MAE (nnet-regress; the paper's, the reference row), the same
+#      network from a random start, the AM with its top two layers
+#      fine-tuned with the head, the head seeing the bottleneck of 7 frames
+#      spread over +-0.2 s around each one, and that one trained with more weight on
+#      the frames of p, b and m (the system that animates)
 #   8  post-processing scales chosen on the dev subjects
 #      (local/tune_postprocess.sh), evaluation on the test subjects
 #      (local/evaluate.sh): exp/eval/results.md
-#   9  animation of real human speech no model saw (local/animate.sh, the
-#      paper's regressor): LibriVox clips (pocketsphinx-testdata)
+#   9  animation of real human speech no model saw (local/animate.sh with
+#      the context head weighted at p, b, m, and the AM's silence as the
+#      rest gate): LibriVox clips (pocketsphinx-testdata)
 #      and Asterisk prompts; their closed lips in pauses and open lips in
 #      speech (local/score_real.sh)
 set -euo pipefail
@@ -52,7 +54,8 @@ am_targets=sat
 augment=true
 pad_silence=true
 closure_weight=4
-regressors="am rand am_ft am_w"
+context=-12,-8,-4,0,4,8,12
+regressors="am rand am_ft am_ctx am_ctx_w"
 seed=1
 usage="Usage: ./run.sh [options]   (from egs/synth/s5, after make at the top)
 Options:
@@ -73,11 +76,14 @@ Options:
                             utterance of the AV corpus, as recordings have (default
                             $pad_silence); the AM corpus stays as the engines speak
                             it (flat-start GMMs lose paths in long padded silence)
-  --closure-weight W        the am_w regressor's weight on frames where the labels
-                            close the lips in speech (local/closure_weights.sh;
-                            default $closure_weight, chosen on the dev subjects)
-  --regressors LIST         stage 7 trains these of 'am rand am_ft am_w' (default all;
-                            stage 8 scores all four)
+  --closure-weight W        the am_ctx_w regressor's weight on the frames of p, b, m
+                            (local/closure_weights.sh --phones; default $closure_weight,
+                            chosen on the dev subjects)
+  --context OFFSETS         frames of the bottleneck the am_ctx heads see
+                            (nnet-regress --context; default $context)
+  --regressors LIST         stage 7 trains these of 'am rand am_ft am_ctx am_ctx_w'
+                            (default all; 'am_w': the paper's head weighted where the
+                            labels close the lips); stage 8 scores those trained
   --smbr BOOL               run stage 4, sMBR training (default $smbr; needs
                             --am-targets mono)
   --seed N                  seed of the corpora (default $seed)
@@ -252,9 +258,13 @@ if run_stage 7; then
   # The paper's system (the AM frozen up to its bottleneck, a linear head:
   # the reference row), the same network from a random start, and beyond the
   # paper the AM's top two layers (bottleneck and last hidden) fine-tuned
-  # with the head, and the paper's system with the frames where the labels
-  # close the lips in speech weighted --closure-weight (under MAE a closure
-  # of a few frames among open ones is what the median gives up).
+  # with the head; the head seeing the bottleneck of --context frames (a
+  # closure is silence or a murmur: what tells a p from a pause is the
+  # release and the transitions around it); and that head with the frames
+  # of p, b and m weighted --closure-weight (under MAE a closure of a few
+  # frames among open ones is what the median gives up first).  Each
+  # regressor directory gets the AM and its transition model under vad/,
+  # so that local/animate.sh can rest the face where the AM hears silence.
   for init in $regressors; do
     d=exp/regress_$init
     ropts="$reg_opts"
@@ -270,26 +280,49 @@ if run_stage 7; then
               if $augment; then utils/map_table_keys.sh --keep-original true data/av/train_degraded/utt2orig; else cat; fi \
               > "$d/frame_weights.txt" || err "closure weights failed (see $d/closure_weights.log)"
             ropts="$reg_opts --frame-weights=ark,t:$d/frame_weights.txt" ;;
-      *) err "--regressors: unknown regressor '$init' (am, rand, am_ft, am_w)" ;;
+      am_ctx) what="the AM $am, the head seeing frames $context"; opts=(--random-init false)
+              ropts="$reg_opts --context=$context" ;;
+      am_ctx_w) what="the AM $am, the head seeing frames $context, p b m weighted $closure_weight"
+                opts=(--random-init false)
+                mkdir -p "$d"
+                local/closure_weights.sh --weight "$closure_weight" --phones data/av/train/phones.ctm \
+                  scp:exp/av/train/bsc_fit.scp ark,t:- 2> "$d/closure_weights.log" |
+                  if $augment; then utils/map_table_keys.sh --keep-original true data/av/train_degraded/utt2orig; else cat; fi \
+                  > "$d/frame_weights.txt" || err "closure weights failed (see $d/closure_weights.log)"
+                ropts="$reg_opts --context=$context --frame-weights=ark,t:$d/frame_weights.txt" ;;
+      *) err "--regressors: unknown regressor '$init' (am, rand, am_ft, am_ctx, am_ctx_w, am_w)" ;;
     esac
     step 7 "regressor from $what" "$d/log"
     steps/train_regressor.sh "${opts[@]}" \
       --regress-opts "$ropts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
       "$am" "$reg_train" "$reg_labels" data/av/dev exp/av/dev "$d"
+    mkdir -p "$d/vad"
+    cp "$am/final.nnet" "$d/vad/am.nnet"; cp "$ali/final.mdl" "$d/vad/final.mdl"
+    cp data/lang/phones/silence.csl "$d/vad/silence.csl"
   done
 fi
+trained=()
+for r in $regressors; do [ -s "exp/regress_$r/final.nnet" ] && trained+=("exp/regress_$r"); done
+anim_reg=exp/regress_am_ctx_w
+[ -s "$anim_reg/final.nnet" ] || anim_reg=exp/regress_am
 
 if run_stage 8; then
   step 8 "post-processing tuned on the dev subjects, then evaluation on the test subjects" exp/eval
   # The scales of bsc-postprocess are chosen for this face model on held-out
   # dev subjects (never the test ones); animate.sh then uses them too.
+  # The paper's regressor's choice serves the one-frame heads; the system
+  # that animates gets its own.
+  [ "${#trained[@]}" -gt 0 ] || err "no regressor trained (run stage 7)"
   local/tune_postprocess.sh --face "$generic" exp/regress_am data/av/dev exp/av/dev exp/tune_pp
-  for r in am rand am_ft am_w; do cp exp/tune_pp/best.conf exp/regress_$r/postprocess.conf; done
+  for r in "${trained[@]}"; do cp exp/tune_pp/best.conf "$r/postprocess.conf"; done
+  if [ "$anim_reg" != exp/regress_am ]; then
+    local/tune_postprocess.sh --face "$generic" "$anim_reg" data/av/dev exp/av/dev exp/tune_pp_anim
+    cp exp/tune_pp_anim/best.conf "$anim_reg/postprocess.conf"
+  fi
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
-    --postprocess-config exp/tune_pp/best.conf \
-    data/av/test exp/av/test exp/eval exp/regress_am exp/regress_rand exp/regress_am_ft exp/regress_am_w
+    data/av/test exp/av/test exp/eval "${trained[@]}"
   # Curves and a side-by-side video of one test utterance: prediction | truth.
-  show=regress_am; what="AM-initialised"
+  show="$(basename "$anim_reg")"; what="$show"
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"
   bsc-map-names --from-names="$s32" --to-names="$n51" ark:"exp/eval/$show/pp.ark" \
     ark:"exp/eval/$show/pp51.ark" 2> exp/eval/log/map.log
@@ -304,10 +337,8 @@ if run_stage 8; then
 fi
 
 if run_stage 9; then
-  # The paper's system: the closure-weighted one closes the lips at p, b, m
-  # of the synthetic test voices but keeps them too closed in real speech
-  # (open in about half of its frames; README, "Animation quality").
-  anim_reg=exp/regress_am
+  # The context head weighted at p, b, m (the paper's system where it was
+  # not trained), post-processed, at rest where the AM hears silence.
   step 9 "animating real speech no model saw with $anim_reg" exp/animate
   clips=()
   for f in /usr/share/pocketsphinx/test/data/librivox/*.wav; do [ -f "$f" ] && clips+=("$f"); done

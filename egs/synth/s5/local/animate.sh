@@ -11,7 +11,7 @@ width=320
 height=320
 postprocess_config=""
 fbank_config=""
-rest_gate=false
+rest_gate=auto
 utt=""
 usage="Usage: local/animate.sh [options] <regressor-dir> <audio-file> <out-dir>
 <regressor-dir> holds final.nnet (nnet-regress output: filterbanks to BSCs)
@@ -20,6 +20,8 @@ and target_names.txt (its output columns, e.g. conf/bsc_names_speech32.txt).
 rate, mono or not: it is converted to 16 kHz mono first.  Writes to <out-dir>:
   <utt>.raw.ark / <utt>.bsc.ark  network output / post-processed BSCs (Kaldi)
   <utt>.vad.ark  voice activity at 60 fps (compute-mfcc | compute-vad)
+  <utt>.amvad.ark  voice activity from the acoustic model's silence (with
+               <regressor-dir>/vad/: am.nnet, final.mdl, silence.csl, as run.sh writes)
   <utt>.csv    Live Link Face CSV (Unreal, Blender and Maya importers)
   <utt>.json   names, frame rate and frames
   <utt>.glb    glTF 2.0: the face with its blendshapes and the animation
@@ -33,8 +35,10 @@ Options:
   --postprocess-config F  bsc-postprocess options (default: <regressor-dir>/postprocess.conf
                           if there is one, as run.sh tunes it, else conf/bsc_postprocess.conf)
   --fbank-config F        compute-lmfb options (default: <regressor-dir>/fbank.conf)
-  --rest-gate BOOL        bring the face to rest in pauses of the voice activity
-                          (bsc-postprocess --vad-rspecifier; default $rest_gate)
+  --rest-gate WHICH       bring the face to rest in the pauses of a voice activity
+                          decision (bsc-postprocess --vad-rspecifier): am (the acoustic
+                          model's silence), energy (compute-vad), none, or auto: am
+                          if <regressor-dir>/vad/ has the model, else none (default $rest_gate)
 e.g.: local/animate.sh exp/regress_am /usr/share/asterisk/sounds/en_US_f_Allison/hello-world.wav exp/animate/hello"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
@@ -43,6 +47,16 @@ dir="$1"; audio="$2"; out="$3"
 export LC_ALL=C
 root="$(cd "$here/../../../.." && pwd)"
 err() { echo "animate.sh: $*" >&2; exit 1; }
+have_am_vad=false
+[ -s "$dir/vad/am.nnet" ] && [ -s "$dir/vad/final.mdl" ] && [ -s "$dir/vad/silence.csl" ] && have_am_vad=true
+case "$rest_gate" in
+  auto) if $have_am_vad; then rest_gate=am; else rest_gate=none; fi ;;
+  true) rest_gate=energy ;;   # the earlier boolean form
+  false) rest_gate=none ;;
+  am) $have_am_vad || err "--rest-gate am needs $dir/vad/am.nnet, final.mdl and silence.csl" ;;
+  energy|none) ;;
+  *) err "--rest-gate must be auto, am, energy or none, got '$rest_gate'" ;;
+esac
 [ -n "$face" ] || face="$root/models/generic/generic.mdl"
 if [ -z "$postprocess_config" ]; then
   postprocess_config="$root/conf/bsc_postprocess.conf"
@@ -70,7 +84,7 @@ sox "$audio" -r 16000 -c 1 -b 16 -e signed-integer "$wav" 2> "$out/log/sox.log" 
 dur="$(soxi -D "$wav")"
 awk -v d="$dur" 'BEGIN { exit !(d > 0.1) }' || err "$audio is empty or shorter than 0.1 s (${dur} s)"
 
-echo "animate.sh: $audio ($dur s) -> $out/$utt.*; logs in $out/log" >&2
+echo "animate.sh: $audio ($dur s) -> $out/$utt.*; rest gate: $rest_gate; logs in $out/log" >&2
 echo "$utt $wav" > "$out/wav.scp"
 compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/compute-lmfb.log" |
   nnet-forward "$dir/final.nnet" ark:- ark:"$out/$utt.raw.ark" 2> "$out/log/nnet-forward.log" ||
@@ -80,8 +94,18 @@ compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/comp
 compute-mfcc --frame-rate=60 --dither=0 scp:"$out/wav.scp" ark:- 2> "$out/log/compute-vad.log" |
   compute-vad ark:- ark:"$out/$utt.vad.ark" 2>> "$out/log/compute-vad.log" ||
   err "voice activity detection failed (see $out/log/compute-vad.log)"
+if $have_am_vad; then
+  compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/am-vad.log" |
+    nnet-forward "$dir/vad/am.nnet" ark:- ark:- 2>> "$out/log/am-vad.log" |
+    compute-vad-from-posteriors --silence-phones="$(cat "$dir/vad/silence.csl")" "$dir/vad/final.mdl" \
+      ark:- ark:"$out/$utt.amvad.ark" 2>> "$out/log/am-vad.log" ||
+    err "the acoustic model's voice activity failed (see $out/log/am-vad.log)"
+fi
 gate=()
-if $rest_gate; then gate=(--vad-rspecifier=ark:"$out/$utt.vad.ark"); fi
+case "$rest_gate" in
+  am) gate=(--vad-rspecifier=ark:"$out/$utt.amvad.ark") ;;
+  energy) gate=(--vad-rspecifier=ark:"$out/$utt.vad.ark") ;;
+esac
 bsc-postprocess --config="$postprocess_config" --names="$names" "${gate[@]}" ark:"$out/$utt.raw.ark" \
   ark:"$out/$utt.bsc.ark" 2> "$out/log/bsc-postprocess.log" ||
   err "bsc-postprocess failed (see $out/log/bsc-postprocess.log)"

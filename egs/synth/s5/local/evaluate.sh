@@ -31,12 +31,14 @@ errors) and <out-dir>/results.md and results.tsv (one row per system).
 Options:
   --face MODEL            face model for the lip metrics (default models/generic/generic.mdl)
   --train-labels RSPEC    training labels for the constant baseline (their mean; 51 columns)
-  --postprocess-config F  bsc-postprocess options (default conf/bsc_postprocess.conf):
-                          the '+pp' rows
+  --postprocess-config F  bsc-postprocess options of the '+pp' rows (default: each
+                          <regressor-dir>/postprocess.conf, else conf/bsc_postprocess.conf)
   --paper-config F        the paper's settings (scale 1.5, pucker and funnel 2.5;
                           default conf/bsc_postprocess_paper.conf): the '+pp_paper' rows
   --rest-gate BOOL        also score '+pp+gate': the face at rest in the pauses of the
-                          test audio's energy VAD (default $rest_gate)
+                          acoustic model's silence (<regressor-dir>/vad/, compute-vad-
+                          from-posteriors), or of the test audio's energy VAD for a
+                          regressor without one (default $rest_gate)
   --open-mm MM            lips apart: an opening of at least this (default $open_mm)
   --min-pause S           pauses scored: at least this long, seconds (default $min_pause)
 e.g.: local/evaluate.sh --train-labels scp:exp/av/train/bsc_fit.scp data/av/test_fb60 exp/av/test exp/eval exp/regress_am exp/regress_rand"
@@ -48,7 +50,7 @@ export LC_ALL=C
 root="$(cd "$here/../../../.." && pwd)"
 err() { echo "evaluate.sh: $*" >&2; exit 1; }
 [ -n "$face" ] || face="$root/models/generic/generic.mdl"
-[ -n "$postprocess_config" ] || postprocess_config="$root/conf/bsc_postprocess.conf"
+default_pp="$root/conf/bsc_postprocess.conf"
 [ -n "$paper_config" ] || paper_config="$root/conf/bsc_postprocess_paper.conf"
 n51="$root/conf/bsc_names_51.txt"
 s32="$root/conf/bsc_names_speech32.txt"
@@ -90,6 +92,7 @@ score() {
 printf 'system\tmae_true\tmae_fit\tlip_vertex_mm\topening_corr\tbilabial_closed\tbilabial_closed_truth\tvowel_open\tvowel_open_truth\tpause_closed\tpause_closed_truth\n' \
   > "$out/results.tsv"
 systems=()
+pp_used=()
 # The fitted labels (the regressors' targets) scored as a prediction of the
 # 32 speech shapes: what the regressors could at best learn from.
 d="$out/fitted_labels"; mkdir -p "$d"
@@ -117,8 +120,19 @@ for r in "$@"; do
   nnet-forward "$r/final.nnet" scp:"$data/feats.scp" ark:"$d/raw.ark" 2> "$d/log.forward" ||
     err "nnet-forward failed (see $d/log.forward)"
   score "$name" ark:"$d/raw.ark" "$r/target_names.txt"
-  variants=("pp_paper $paper_config" "pp $postprocess_config")
-  $rest_gate && variants+=("pp+gate $postprocess_config --vad-rspecifier=ark:$out/vad.ark")
+  pp="$postprocess_config"
+  if [ -z "$pp" ]; then pp="$default_pp"; [ -s "$r/postprocess.conf" ] && pp="$r/postprocess.conf"; fi
+  pp_used+=("$name: $(grep -v '^#' "$pp" | tr '\n' ' ')")
+  variants=("pp_paper $paper_config" "pp $pp")
+  vad="$out/vad.ark"
+  if $rest_gate && [ -s "$r/vad/am.nnet" ]; then
+    # The AM's own silence decides where the face rests.
+    vad="$d/am_vad.ark"
+    nnet-forward "$r/vad/am.nnet" scp:"$data/feats.scp" ark:- 2> "$d/log.am_vad" |
+      compute-vad-from-posteriors --silence-phones="$(cat "$r/vad/silence.csl")" "$r/vad/final.mdl" \
+        ark:- ark:"$vad" 2>> "$d/log.am_vad" || err "the AM's voice activity failed (see $d/log.am_vad)"
+  fi
+  $rest_gate && variants+=("pp+gate $pp --vad-rspecifier=ark:$vad")
   for v in "${variants[@]}"; do
     read -r tag conf gate <<< "$v"
     # shellcheck disable=SC2086
@@ -156,9 +170,10 @@ fi
     "$out/results.tsv"
   echo
   echo "MAE over the 32 speech shapes, against the ground truth of $(wc -l < "$data/feats.scp") test utterances;"
-  echo "'+pp' is after bsc-postprocess ($(grep -v '^#' "$postprocess_config" | tr '\n' ' '));"
+  echo "'+pp' is after bsc-postprocess, each regressor with its settings chosen on the dev subjects:"
+  printf '  %s;\n' "${pp_used[@]}"
   echo "'+pp_paper' with the paper's settings ($(grep -v '^#' "$paper_config" | tr '\n' ' '));"
-  if $rest_gate; then echo "'+pp+gate' is '+pp' with the face at rest in the pauses of the test audio's energy VAD (compute-vad)."; fi
+  if $rest_gate; then echo "'+pp+gate' is '+pp' with the face at rest in the pauses of the acoustic model's silence (compute-vad-from-posteriors; the test audio's energy VAD, compute-vad, for a regressor without vad/)."; fi
   echo "'fitted_labels' are the training targets of the test subjects (fitted from their RGB-D) scored as a prediction."
   echo "Closed: opening below 2 mm at the middle half of p/b/m and in pauses of at least $min_pause s;"
   echo "open: at least $open_mm mm at the middle half of vowels."

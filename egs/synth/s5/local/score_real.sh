@@ -5,9 +5,12 @@
 # the clip's energy VAD, <utt>.vad.ark) and the share of speech frames with
 # the lips apart, for the network's raw output, after post-processing, and
 # after post-processing with the rest gate (bsc-postprocess
-# --vad-rspecifier).  The gate's row is measured with the same VAD that
+# --vad-rspecifier).  The 'gate' row is measured with the same VAD that
 # drives it, so its pause figure shows that the gate works, not that the
-# model knows silence; the other two rows are the model's own.
+# model knows silence; 'gate_am' (where animate.sh wrote <utt>.amvad.ark)
+# rests the face where the acoustic model hears silence, a decision made
+# without the energy VAD that finds the pauses scored; raw and pp are the
+# regressor's own.
 set -euo pipefail
 face=""
 postprocess_config=""
@@ -49,6 +52,7 @@ score() {  # <key> <system> <bsc-rspecifier> <vad-rspecifier>: one row of $tsv
     END { printf "%s\t%s\t%s\t%s\t%d\t%d\n", k, s, v["pause-closure-pred"], v["speech-opening-pred"], v["pause-frames"], v["speech-frames"] }' \
     "$tmp/lips" >> "$tsv"
 }
+all_am=true
 printf 'clip\tsystem\tpause_closed\tspeech_open\tpause_frames\tspeech_frames\n' > "$tsv"
 for d in "$@"; do
   d="${d%/}"; u="$(basename "$d")"
@@ -59,13 +63,26 @@ for d in "$@"; do
   bsc-postprocess --config="$postprocess_config" --names="$names" --vad-rspecifier=ark:"$d/$u.vad.ark" \
     ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate.ark" 2> "$tmp/log" ||
     err "bsc-postprocess --vad-rspecifier failed on $u: $(tail -2 "$tmp/log")"
+  systems="raw pp gate"
+  if [ -s "$d/$u.amvad.ark" ]; then
+    # The acoustic model's silence as the gate: scored on the energy VAD's
+    # pauses, which it did not see.
+    bsc-postprocess --config="$postprocess_config" --names="$names" --vad-rspecifier=ark:"$d/$u.amvad.ark" \
+      ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate_am.ark" 2> "$tmp/log" ||
+      err "bsc-postprocess with the AM's voice activity failed on $u: $(tail -2 "$tmp/log")"
+    systems="$systems gate_am"
+  else
+    all_am=false
+  fi
   cat "$d/$u.vad.ark" >> "$tmp/vad.ark"
-  for sys in raw pp gate; do
+  for sys in $systems; do
     score "$u" "$sys" ark:"$tmp/$u.$sys.ark" ark:"$d/$u.vad.ark"
     cat "$tmp/$u.$sys.ark" >> "$tmp/all.$sys.ark"
   done
 done
-for sys in raw pp gate; do score all "$sys" ark:"$tmp/all.$sys.ark" ark:"$tmp/vad.ark"; done
+all_systems="raw pp gate"
+$all_am && all_systems="$all_systems gate_am"
+for sys in $all_systems; do score all "$sys" ark:"$tmp/all.$sys.ark" ark:"$tmp/vad.ark"; done
 echo "| clip | system | closed in pauses | open in speech | pause frames | speech frames |"
 echo "|---|---|---|---|---|---|"
 awk -F'\t' 'NR > 1 { printf "| %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6 }' "$tsv"
