@@ -71,6 +71,34 @@ TEST(ComputeRestGate, RejectsNaNAndBadOptions) {
   EXPECT_THROW(o.Validate(), Error);
 }
 
+TEST(ComputeClosureGate, ClosesEveryRunHoweverShortWithRampsAtItsEnds) {
+  BscClosureGateOptions opts;
+  opts.ramp = 2.0f / 60;  // 2 frames: a run's end frames at 0.5
+  VectorF open(12), gain;
+  open << 1, 1, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0;
+  ComputeClosureGate(opts, open, &gain);
+  // One frame of closure (d = 1): 0.5; frames 5..8: 0.5, 0, 0, 0.5; the
+  // last frame, a run at the end: d = 1 from frame 10, 0.5.
+  const float want[] = {1, 1, 0.5f, 1, 1, 0.5f, 0, 0, 0.5f, 1, 1, 0.5f};
+  for (int t = 0; t < 12; ++t) EXPECT_NEAR(gain(t), want[t], 1e-6) << t;
+  opts.ramp = 0.0f;  // no ramp: every closure frame at 0
+  ComputeClosureGate(opts, open, &gain);
+  for (int t = 0; t < 12; ++t) EXPECT_EQ(gain(t), open(t)) << t;
+  opts.ramp = -1.0f;
+  EXPECT_THROW(ComputeClosureGate(opts, open, &gain), Error);
+}
+
+TEST(MultiplyGains, MultipliesFrameByFrameWithinTheTolerance) {
+  VectorF gain(4), other(3);
+  gain << 1, 0.5f, 1, 1;
+  other << 0.5f, 1, 0;
+  MultiplyGains(other, 1, &gain);  // frame 3 takes other's last value
+  const float want[] = {0.5f, 0.5f, 0, 0};
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(gain(t), want[t]) << t;
+  EXPECT_THROW(MultiplyGains(other, 0, &gain), Error);
+  EXPECT_THROW(MultiplyGains(VectorF(), 5, &gain), Error);
+}
+
 TEST(ApplyRestGate, ScalesRowsAndToleratesAFewFrames) {
   MatrixF m = MatrixF::Constant(4, 2, 0.8f);
   VectorF g(3);

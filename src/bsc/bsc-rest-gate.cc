@@ -22,6 +22,37 @@ void BscRestGateOptions::Register(OptionsItf *opts) {
                  "Frames per second of the BSCs and of the VAD decisions");
 }
 
+void BscClosureGateOptions::Register(OptionsItf *opts) {
+  opts->Register("closure-ramp", &ramp,
+                 "Seconds over which the lips close at each end of a run of "
+                 "--closure-rspecifier's closure frames, a raised cosine");
+}
+
+void BscClosureGateOptions::Validate() const {
+  if (!(ramp >= 0.0f && ramp <= 1.0f))
+    LK_ERR << "--closure-ramp must be in [0, 1] s, got " << ramp;
+  if (!(frame_rate > 0.0f && frame_rate <= 1000.0f))
+    LK_ERR << "the frame rate must be in (0, 1000], got " << frame_rate;
+}
+
+void ComputeClosureGate(const BscClosureGateOptions &opts, const VectorF &open,
+                        VectorF *gain) {
+  opts.Validate();
+  BscRestGateOptions rest;
+  rest.min_silence = 0.0f;
+  rest.ramp = opts.ramp;
+  rest.frame_rate = opts.frame_rate;
+  ComputeRestGate(rest, open, gain);
+}
+
+void MultiplyGains(const VectorF &other, int32 tolerance, VectorF *gain) {
+  const Eigen::Index T = gain->size(), n = other.size();
+  if (n == 0 || std::abs(static_cast<long>(T - n)) > tolerance)
+    LK_ERR << "the gains have " << n << " and " << T << " frames (tolerance "
+           << tolerance << ")";
+  for (Eigen::Index t = 0; t < T; ++t) (*gain)(t) *= other(std::min(t, n - 1));
+}
+
 void BscRestGateOptions::Validate() const {
   if (!(min_silence >= 0.0f && min_silence <= 60.0f))
     LK_ERR << "--vad-min-silence must be in [0, 60] seconds, got "

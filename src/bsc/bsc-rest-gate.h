@@ -36,6 +36,19 @@ struct BscRestGateOptions {
   void Validate() const;
 };
 
+/// The closure gate: where a per-frame decision says the lips close (an
+/// acoustic model's bilabials, compute-vad-from-posteriors with the p, b, m
+/// phones: 0 there, 1 elsewhere) the gain is 0, whatever the run's length,
+/// and it falls to 0 over `ramp` seconds at each run's ends (the first and
+/// last frames of a run take the ramp's values).
+struct BscClosureGateOptions {
+  float ramp = 0.034f;        ///< seconds; about 2 frames at 60 fps
+  float frame_rate = 60.0f;   ///< frames per second (the rest gate's)
+  /// Registers --closure-ramp.
+  void Register(OptionsItf *opts);
+  void Validate() const;
+};
+
 /// Runs of pause frames of a voice activity decision (voiced(t) <= 0.5),
 /// each as [first, end) frame indices, in order.
 std::vector<std::pair<Eigen::Index, Eigen::Index>> UnvoicedRuns(const VectorF &voiced);
@@ -45,6 +58,17 @@ std::vector<std::pair<Eigen::Index, Eigen::Index>> UnvoicedRuns(const VectorF &v
 /// gain is 0 everywhere.
 void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
                      VectorF *gain);
+
+/// The closure gate's gain from `open` (1 where the lips may be apart, 0
+/// where they close; above 0.5 is open): ComputeRestGate() with no minimum
+/// length and opts.ramp.
+void ComputeClosureGate(const BscClosureGateOptions &opts, const VectorF &open,
+                        VectorF *gain);
+
+/// gain(t) *= other(t) for every frame of gain; other may be up to
+/// `tolerance` frames shorter or longer (its missing frames take its last
+/// value).  Throws otherwise or if other is empty.
+void MultiplyGains(const VectorF &other, int32 tolerance, VectorF *gain);
 
 /// bsc.row(t) *= gain(t).  gain may be up to `tolerance` frames shorter or
 /// longer than bsc (a different framing of the same audio): missing frames

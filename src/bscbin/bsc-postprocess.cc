@@ -50,6 +50,14 @@ int main(int argc, char *argv[]) {
     po.Register("names", &names_file,
                 "Names file of the input columns (required), e.g. "
                 "conf/bsc_names_speech32.txt");
+    std::string closure_rspecifier;
+    BscClosureGateOptions closure_opts;
+    closure_opts.Register(&po);
+    po.Register("closure-rspecifier", &closure_rspecifier,
+                "Per-utterance closure decisions (0 where the lips close, 1 "
+                "elsewhere; compute-vad-from-posteriors with the p, b, m "
+                "phones): the face closes its lips there, however short the "
+                "run (with --vad-rspecifier, the two gains multiply)");
     po.Register("online", &online,
                 "Process frame by frame with the streaming post-processor");
     po.Read(argc, argv);
@@ -65,6 +73,14 @@ int main(int argc, char *argv[]) {
     if (online && !vad_rspecifier.empty())
       LK_ERR << "--vad-rspecifier needs the whole utterance (a pause is known "
                 "to be long only at its end); it cannot be used with --online";
+    if (online && !closure_rspecifier.empty())
+      LK_ERR << "--closure-rspecifier works on whole utterances; it cannot be "
+                "used with --online";
+    closure_opts.frame_rate = gate_opts.frame_rate;
+    closure_opts.Validate();
+    RandomAccessBaseFloatVectorReader closure_reader;
+    if (!closure_rspecifier.empty() && !closure_reader.Open(closure_rspecifier))
+      LK_ERR << "cannot open --closure-rspecifier " << closure_rspecifier;
     RandomAccessBaseFloatVectorReader vad_reader;
     if (!vad_rspecifier.empty() && !vad_reader.Open(vad_rspecifier))
       LK_ERR << "cannot open --vad-rspecifier " << vad_rspecifier;
@@ -99,11 +115,21 @@ int main(int argc, char *argv[]) {
           streamer->InputFinished();
           while (streamer->GetFrame(&frame))
             out.row(t_out++) = frame.transpose();
-        } else if (vad_reader.IsOpen()) {
-          if (!vad_reader.HasKey(key))
-            LK_ERR << "no voice activity in " << vad_rspecifier;
+        } else if (vad_reader.IsOpen() || closure_reader.IsOpen()) {
           VectorF gain;
-          ComputeRestGate(gate_opts, vad_reader.Value(key), &gain);
+          if (vad_reader.IsOpen()) {
+            if (!vad_reader.HasKey(key))
+              LK_ERR << "no voice activity in " << vad_rspecifier;
+            ComputeRestGate(gate_opts, vad_reader.Value(key), &gain);
+          }
+          if (closure_reader.IsOpen()) {
+            if (!closure_reader.HasKey(key))
+              LK_ERR << "no closure decisions in " << closure_rspecifier;
+            VectorF closure;
+            ComputeClosureGate(closure_opts, closure_reader.Value(key), &closure);
+            if (gain.size() == 0) gain.setOnes(closure.size());
+            MultiplyGains(closure, length_tolerance, &gain);
+          }
           PostprocessBscAtRest(opts, scales, gain, length_tolerance, in, &out);
         } else {
           PostprocessBsc(opts, scales, in, &out);

@@ -132,9 +132,15 @@ TEST(ComputeVadPosteriors, ThresholdOnTheWindowedSilenceMass) {
   EXPECT_NEAR(mass(6), 0.2f, 1e-6);
   EXPECT_NEAR(mass(0), 1.0f, 1e-6);
   EXPECT_NEAR(mass(3), (0.9f + 0.2f + 0.0f) / 3, 1e-6);
-  opts.silence_threshold = 0.95f;  // only frames 0, 9, 10 reach it
+  opts.silence_threshold = 0.95f;  // only frames 0, 1, 10 reach it
   ComputeVadPosteriors(opts, post, is_sil, &voiced);
   EXPECT_EQ(voiced.sum(), 8.0f);
+  // Dilation by 2 widens each unvoiced run on both sides, within the
+  // utterance: frames 0-1 and 10 become 0-3 and 8-10.
+  opts.dilate = 2;
+  ComputeVadPosteriors(opts, post, is_sil, &voiced);
+  want = {0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0};
+  for (int t = 0; t < 11; ++t) EXPECT_EQ(voiced(t), want[t]) << t;
 }
 
 TEST(ComputeVadPosteriors, RejectsWhatIsNotAPosteriorMatrix) {

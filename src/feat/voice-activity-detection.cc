@@ -80,6 +80,9 @@ void VadPosteriorOptions::Register(OptionsItf *opts) {
   opts->Register("window", &window,
                  "Frames (odd) over which the silence mass is averaged, "
                  "centred on each frame");
+  opts->Register("dilate", &dilate,
+                 "Widen each run of unvoiced (class) frames by this many "
+                 "frames on both sides");
 }
 
 void VadPosteriorOptions::Validate() const {
@@ -88,6 +91,8 @@ void VadPosteriorOptions::Validate() const {
            << silence_threshold;
   if (window < 1 || window % 2 == 0 || window > 1001)
     LK_ERR << "--window must be odd and in [1, 1001], got " << window;
+  if (dilate < 0 || dilate > 1000)
+    LK_ERR << "--dilate must be in [0, 1000], got " << dilate;
 }
 
 void ComputeVadPosteriors(const VadPosteriorOptions &opts,
@@ -120,6 +125,15 @@ void ComputeVadPosteriors(const VadPosteriorOptions &opts,
     const double avg = (prefix[b] - prefix[a]) / static_cast<double>(b - a);
     (*voiced)(t) = avg < opts.silence_threshold ? 1.0f : 0.0f;
     if (silence) (*silence)(t) = static_cast<float>(avg);
+  }
+  if (opts.dilate > 0) {
+    const VectorF decided = *voiced;
+    for (Eigen::Index t = 0; t < T; t++) {
+      if (decided(t) != 0.0f) continue;
+      const Eigen::Index a = std::max<Eigen::Index>(0, t - opts.dilate),
+                         b = std::min<Eigen::Index>(T, t + opts.dilate + 1);
+      for (Eigen::Index u = a; u < b; u++) (*voiced)(u) = 0.0f;
+    }
   }
 }
 

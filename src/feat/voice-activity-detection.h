@@ -42,6 +42,9 @@ void ComputeVadEnergy(const VadEnergyOptions &opts, const MatrixF &feats,
 struct VadPosteriorOptions {
   float silence_threshold = 0.5f;  ///< in (0, 1): unvoiced at or above it
   int32 window = 5;                ///< frames averaged, odd, >= 1
+  /// Frames by which each run of class frames (voiced 0) is widened on both
+  /// sides after the decision (0: none).
+  int32 dilate = 0;
   void Register(OptionsItf *opts);
   void Validate() const;
 };
@@ -50,7 +53,8 @@ struct VadPosteriorOptions {
 /// summing to about 1, e.g. an acoustic model's softmax output): the mass on
 /// the columns marked in `is_silence` (one flag per column), averaged over
 /// opts.window frames centred on t (fewer at the ends), is compared with
-/// opts.silence_threshold.  Throws if the flags do not match the columns or
+/// opts.silence_threshold; then every run of frames at or above it is
+/// widened by opts.dilate frames on each side.  Throws if the flags do not match the columns or
 /// a posterior is negative, above 1 + 1e-3 or not finite (naming the frame
 /// and pdf).  *silence gets the averaged silence mass per frame if not null.
 void ComputeVadPosteriors(const VadPosteriorOptions &opts,
