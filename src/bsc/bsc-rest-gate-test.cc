@@ -73,7 +73,7 @@ TEST(ComputeRestGate, RejectsNaNAndBadOptions) {
 
 TEST(ComputeClosureGate, ClosesEveryRunHoweverShortWithRampsAtItsEnds) {
   BscClosureGateOptions opts;
-  opts.ramp = 2.0f / 60;  // 2 frames: a run's end frames at 0.5
+  opts.ramp = 0.034f;  // 2.04 frames, rounded to 2: a run's end frames at 0.5
   VectorF open(12), gain;
   open << 1, 1, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0;
   ComputeClosureGate(opts, open, &gain);
@@ -81,6 +81,7 @@ TEST(ComputeClosureGate, ClosesEveryRunHoweverShortWithRampsAtItsEnds) {
   // last frame, a run at the end: d = 1 from frame 10, 0.5.
   const float want[] = {1, 1, 0.5f, 1, 1, 0.5f, 0, 0, 0.5f, 1, 1, 0.5f};
   for (int t = 0; t < 12; ++t) EXPECT_NEAR(gain(t), want[t], 1e-6) << t;
+  EXPECT_EQ(gain(6), 0.0f);  // exactly
   opts.ramp = 0.0f;  // no ramp: every closure frame at 0
   ComputeClosureGate(opts, open, &gain);
   for (int t = 0; t < 12; ++t) EXPECT_EQ(gain(t), open(t)) << t;

@@ -40,8 +40,9 @@ void ComputeClosureGate(const BscClosureGateOptions &opts, const VectorF &open,
   opts.Validate();
   BscRestGateOptions rest;
   rest.min_silence = 0.0f;
-  rest.ramp = opts.ramp;
+  // A whole number of frames, so that a run's inner frames are exactly 0.
   rest.frame_rate = opts.frame_rate;
+  rest.ramp = std::round(opts.ramp * opts.frame_rate) / opts.frame_rate;
   ComputeRestGate(rest, open, gain);
 }
 

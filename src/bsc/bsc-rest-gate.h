@@ -39,8 +39,8 @@ struct BscRestGateOptions {
 /// The closure gate: where a per-frame decision says the lips close (an
 /// acoustic model's bilabials, compute-vad-from-posteriors with the p, b, m
 /// phones: 0 there, 1 elsewhere) the gain is 0, whatever the run's length,
-/// and it falls to 0 over `ramp` seconds at each run's ends (the first and
-/// last frames of a run take the ramp's values).
+/// and it falls to 0 over `ramp` seconds (rounded to whole frames) at each
+/// run's ends (the first and last frames of a run take the ramp's values).
 struct BscClosureGateOptions {
   float ramp = 0.034f;        ///< seconds; about 2 frames at 60 fps
   float frame_rate = 60.0f;   ///< frames per second (the rest gate's)

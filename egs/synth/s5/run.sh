@@ -33,14 +33,16 @@
 #      with MAE (nnet-regress; the paper's, the reference row), the same
 #      network from a random start, the AM with its top two layers
 #      fine-tuned with the head, the head seeing the bottleneck of 7 frames
-#      spread over +-0.2 s around each one, and that one trained with more weight on
-#      the frames of p, b and m (the system that animates)
+#      spread over +-0.2 s around each one, and that one trained with more
+#      weight on the frames of p, b and m; each with the AM beside it (vad/)
+#      for the gates of post-processing
 #   8  post-processing scales chosen on the dev subjects
 #      (local/tune_postprocess.sh), evaluation on the test subjects
 #      (local/evaluate.sh): exp/eval/results.md
-#   9  animation of real human speech no model saw (local/animate.sh with
-#      the context head weighted at p, b, m, and the AM's silence as the
-#      rest gate): LibriVox clips (pocketsphinx-testdata)
+#   9  animation of real human speech no model saw (local/animate.sh: the
+#      paper's regressor, post-processed, at rest where the AM hears silence
+#      and with the lips closed where it hears p, b, m): LibriVox clips
+#      (pocketsphinx-testdata)
 #      and Asterisk prompts; their closed lips in pauses and open lips in
 #      speech (local/score_real.sh)
 set -euo pipefail
@@ -296,29 +298,20 @@ if run_stage 7; then
     steps/train_regressor.sh "${opts[@]}" \
       --regress-opts "$ropts" --num-threads "$nj" --fbank-config conf/lmfb60.conf \
       "$am" "$reg_train" "$reg_labels" data/av/dev exp/av/dev "$d"
-    mkdir -p "$d/vad"
-    cp "$am/final.nnet" "$d/vad/am.nnet"; cp "$ali/final.mdl" "$d/vad/final.mdl"
-    cp data/lang/phones/silence.csl "$d/vad/silence.csl"
+    local/make_vad_dir.sh "$am" "$ali" data/lang "$d/vad"
   done
 fi
 trained=()
 for r in $regressors; do [ -s "exp/regress_$r/final.nnet" ] && trained+=("exp/regress_$r"); done
-anim_reg=exp/regress_am_ctx_w
-[ -s "$anim_reg/final.nnet" ] || anim_reg=exp/regress_am
+anim_reg=exp/regress_am
 
 if run_stage 8; then
   step 8 "post-processing tuned on the dev subjects, then evaluation on the test subjects" exp/eval
   # The scales of bsc-postprocess are chosen for this face model on held-out
   # dev subjects (never the test ones); animate.sh then uses them too.
-  # The paper's regressor's choice serves the one-frame heads; the system
-  # that animates gets its own.
   [ "${#trained[@]}" -gt 0 ] || err "no regressor trained (run stage 7)"
   local/tune_postprocess.sh --face "$generic" exp/regress_am data/av/dev exp/av/dev exp/tune_pp
   for r in "${trained[@]}"; do cp exp/tune_pp/best.conf "$r/postprocess.conf"; done
-  if [ "$anim_reg" != exp/regress_am ]; then
-    local/tune_postprocess.sh --face "$generic" "$anim_reg" data/av/dev exp/av/dev exp/tune_pp_anim
-    cp exp/tune_pp_anim/best.conf "$anim_reg/postprocess.conf"
-  fi
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
     data/av/test exp/av/test exp/eval "${trained[@]}"
   # Curves and a side-by-side video of one test utterance: prediction | truth.
@@ -337,8 +330,8 @@ if run_stage 8; then
 fi
 
 if run_stage 9; then
-  # The context head weighted at p, b, m (the paper's system where it was
-  # not trained), post-processed, at rest where the AM hears silence.
+  # The paper's regressor, post-processed, with the AM's gates: at rest
+  # where the AM hears silence, lips closed where it hears p, b, m.
   step 9 "animating real speech no model saw with $anim_reg" exp/animate
   clips=()
   for f in /usr/share/pocketsphinx/test/data/librivox/*.wav; do [ -f "$f" ] && clips+=("$f"); done

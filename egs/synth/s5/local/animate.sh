@@ -12,6 +12,7 @@ height=320
 postprocess_config=""
 fbank_config=""
 rest_gate=auto
+closure_gate=true
 utt=""
 usage="Usage: local/animate.sh [options] <regressor-dir> <audio-file> <out-dir>
 <regressor-dir> holds final.nnet (nnet-regress output: filterbanks to BSCs)
@@ -20,8 +21,9 @@ and target_names.txt (its output columns, e.g. conf/bsc_names_speech32.txt).
 rate, mono or not: it is converted to 16 kHz mono first.  Writes to <out-dir>:
   <utt>.raw.ark / <utt>.bsc.ark  network output / post-processed BSCs (Kaldi)
   <utt>.vad.ark  voice activity at 60 fps (compute-mfcc | compute-vad)
-  <utt>.amvad.ark  voice activity from the acoustic model's silence (with
-               <regressor-dir>/vad/: am.nnet, final.mdl, silence.csl, as run.sh writes)
+  <utt>.amvad.ark  voice activity from the acoustic model's silence, and
+  <utt>.bilabial.ark  where it hears p, b, m (with <regressor-dir>/vad/ as
+               local/make_vad_dir.sh writes it; local/am_gates.sh)
   <utt>.csv    Live Link Face CSV (Unreal, Blender and Maya importers)
   <utt>.json   names, frame rate and frames
   <utt>.glb    glTF 2.0: the face with its blendshapes and the animation
@@ -39,6 +41,8 @@ Options:
                           decision (bsc-postprocess --vad-rspecifier): am (the acoustic
                           model's silence), energy (compute-vad), none, or auto: am
                           if <regressor-dir>/vad/ has the model, else none (default $rest_gate)
+  --closure-gate BOOL     with the AM's gates, also close the lips where the AM hears
+                          p, b, m (bsc-postprocess --closure-rspecifier; default $closure_gate)
 e.g.: local/animate.sh exp/regress_am /usr/share/asterisk/sounds/en_US_f_Allison/hello-world.wav exp/animate/hello"
 here="$(cd "$(dirname "$0")" && pwd)"
 . "$here/../utils/parse_options.sh"
@@ -48,12 +52,12 @@ export LC_ALL=C
 root="$(cd "$here/../../../.." && pwd)"
 err() { echo "animate.sh: $*" >&2; exit 1; }
 have_am_vad=false
-[ -s "$dir/vad/am.nnet" ] && [ -s "$dir/vad/final.mdl" ] && [ -s "$dir/vad/silence.csl" ] && have_am_vad=true
+[ -s "$dir/vad/am.nnet" ] && [ -s "$dir/vad/bilabial.conf" ] && have_am_vad=true
 case "$rest_gate" in
   auto) if $have_am_vad; then rest_gate=am; else rest_gate=none; fi ;;
   true) rest_gate=energy ;;   # the earlier boolean form
   false) rest_gate=none ;;
-  am) $have_am_vad || err "--rest-gate am needs $dir/vad/am.nnet, final.mdl and silence.csl" ;;
+  am) $have_am_vad || err "--rest-gate am needs $dir/vad/ (am.nnet, final.mdl, silence and bilabial phones: local/make_vad_dir.sh)" ;;
   energy|none) ;;
   *) err "--rest-gate must be auto, am, energy or none, got '$rest_gate'" ;;
 esac
@@ -84,7 +88,7 @@ sox "$audio" -r 16000 -c 1 -b 16 -e signed-integer "$wav" 2> "$out/log/sox.log" 
 dur="$(soxi -D "$wav")"
 awk -v d="$dur" 'BEGIN { exit !(d > 0.1) }' || err "$audio is empty or shorter than 0.1 s (${dur} s)"
 
-echo "animate.sh: $audio ($dur s) -> $out/$utt.*; rest gate: $rest_gate; logs in $out/log" >&2
+echo "animate.sh: $audio ($dur s) -> $out/$utt.*; rest gate: $rest_gate$([ "$rest_gate" = am ] && $closure_gate && echo ", closure gate: am"); logs in $out/log" >&2
 echo "$utt $wav" > "$out/wav.scp"
 compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/compute-lmfb.log" |
   nnet-forward "$dir/final.nnet" ark:- ark:"$out/$utt.raw.ark" 2> "$out/log/nnet-forward.log" ||
@@ -95,15 +99,16 @@ compute-mfcc --frame-rate=60 --dither=0 scp:"$out/wav.scp" ark:- 2> "$out/log/co
   compute-vad ark:- ark:"$out/$utt.vad.ark" 2>> "$out/log/compute-vad.log" ||
   err "voice activity detection failed (see $out/log/compute-vad.log)"
 if $have_am_vad; then
-  compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/am-vad.log" |
-    nnet-forward "$dir/vad/am.nnet" ark:- ark:- 2>> "$out/log/am-vad.log" |
-    compute-vad-from-posteriors --silence-phones="$(cat "$dir/vad/silence.csl")" "$dir/vad/final.mdl" \
-      ark:- ark:"$out/$utt.amvad.ark" 2>> "$out/log/am-vad.log" ||
-    err "the acoustic model's voice activity failed (see $out/log/am-vad.log)"
+  compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:"$out/log/fbank.ark" 2> "$out/log/am-gates.log" &&
+    "$here/am_gates.sh" "$dir/vad" ark:"$out/log/fbank.ark" "$out/$utt" 2>> "$out/log/am-gates.log" ||
+    err "the acoustic model's gates failed (see $out/log/am-gates.log)"
+  mv "$out/$utt.gates.log" "$out/log/" 2> /dev/null || true
+  rm -f "$out/log/fbank.ark"
 fi
 gate=()
 case "$rest_gate" in
-  am) gate=(--vad-rspecifier=ark:"$out/$utt.amvad.ark") ;;
+  am) gate=(--vad-rspecifier=ark:"$out/$utt.amvad.ark")
+      $closure_gate && gate+=(--closure-rspecifier=ark:"$out/$utt.bilabial.ark") ;;
   energy) gate=(--vad-rspecifier=ark:"$out/$utt.vad.ark") ;;
 esac
 bsc-postprocess --config="$postprocess_config" --names="$names" "${gate[@]}" ark:"$out/$utt.raw.ark" \

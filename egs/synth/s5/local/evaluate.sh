@@ -35,10 +35,10 @@ Options:
                           <regressor-dir>/postprocess.conf, else conf/bsc_postprocess.conf)
   --paper-config F        the paper's settings (scale 1.5, pucker and funnel 2.5;
                           default conf/bsc_postprocess_paper.conf): the '+pp_paper' rows
-  --rest-gate BOOL        also score '+pp+gate': the face at rest in the pauses of the
-                          acoustic model's silence (<regressor-dir>/vad/, compute-vad-
-                          from-posteriors), or of the test audio's energy VAD for a
-                          regressor without one (default $rest_gate)
+  --rest-gate BOOL        also score '+pp+gate': the acoustic model's gates (<regressor-dir>/vad/,
+                          local/am_gates.sh): the face at rest where it hears silence, the
+                          lips closed where it hears p, b, m; for a regressor without vad/,
+                          at rest in the pauses of the test audio's energy VAD (default $rest_gate)
   --open-mm MM            lips apart: an opening of at least this (default $open_mm)
   --min-pause S           pauses scored: at least this long, seconds (default $min_pause)
 e.g.: local/evaluate.sh --train-labels scp:exp/av/train/bsc_fit.scp data/av/test_fb60 exp/av/test exp/eval exp/regress_am exp/regress_rand"
@@ -124,15 +124,15 @@ for r in "$@"; do
   if [ -z "$pp" ]; then pp="$default_pp"; [ -s "$r/postprocess.conf" ] && pp="$r/postprocess.conf"; fi
   pp_used+=("$name: $(grep -v '^#' "$pp" | tr '\n' ' ')")
   variants=("pp_paper $paper_config" "pp $pp")
-  vad="$out/vad.ark"
-  if $rest_gate && [ -s "$r/vad/am.nnet" ]; then
-    # The AM's own silence decides where the face rests.
-    vad="$d/am_vad.ark"
-    nnet-forward "$r/vad/am.nnet" scp:"$data/feats.scp" ark:- 2> "$d/log.am_vad" |
-      compute-vad-from-posteriors --silence-phones="$(cat "$r/vad/silence.csl")" "$r/vad/final.mdl" \
-        ark:- ark:"$vad" 2>> "$d/log.am_vad" || err "the AM's voice activity failed (see $d/log.am_vad)"
+  gates="--vad-rspecifier=ark:$out/vad.ark"
+  if $rest_gate && [ -s "$r/vad/bilabial.conf" ]; then
+    # The AM's own decisions: the face at rest where it hears silence, the
+    # lips closed where it hears p, b, m.
+    "$here/am_gates.sh" "$r/vad" scp:"$data/feats.scp" "$d/am" 2> "$d/log.am_gates" ||
+      err "the AM's gates failed (see $d/log.am_gates)"
+    gates="--vad-rspecifier=ark:$d/am.amvad.ark --closure-rspecifier=ark:$d/am.bilabial.ark"
   fi
-  $rest_gate && variants+=("pp+gate $pp --vad-rspecifier=ark:$vad")
+  $rest_gate && variants+=("pp+gate $pp $gates")
   for v in "${variants[@]}"; do
     read -r tag conf gate <<< "$v"
     # shellcheck disable=SC2086
@@ -173,7 +173,7 @@ fi
   echo "'+pp' is after bsc-postprocess, each regressor with its settings chosen on the dev subjects:"
   printf '  %s;\n' "${pp_used[@]}"
   echo "'+pp_paper' with the paper's settings ($(grep -v '^#' "$paper_config" | tr '\n' ' '));"
-  if $rest_gate; then echo "'+pp+gate' is '+pp' with the face at rest in the pauses of the acoustic model's silence (compute-vad-from-posteriors; the test audio's energy VAD, compute-vad, for a regressor without vad/)."; fi
+  if $rest_gate; then echo "'+pp+gate' is '+pp' with the acoustic model's gates: the face at rest where it hears silence, the lips closed where it hears p, b, m (compute-vad-from-posteriors, bsc-postprocess --vad-rspecifier --closure-rspecifier; the test audio's energy VAD for a regressor without vad/)."; fi
   echo "'fitted_labels' are the training targets of the test subjects (fitted from their RGB-D) scored as a prediction."
   echo "Closed: opening below 2 mm at the middle half of p/b/m and in pauses of at least $min_pause s;"
   echo "open: at least $open_mm mm at the middle half of vowels."

@@ -7,8 +7,9 @@
 # after post-processing with the rest gate (bsc-postprocess
 # --vad-rspecifier).  The 'gate' row is measured with the same VAD that
 # drives it, so its pause figure shows that the gate works, not that the
-# model knows silence; 'gate_am' (where animate.sh wrote <utt>.amvad.ark)
-# rests the face where the acoustic model hears silence, a decision made
+# model knows silence; 'gate_am' (where animate.sh wrote <utt>.amvad.ark
+# and <utt>.bilabial.ark) rests the face where the acoustic model hears
+# silence and closes the lips where it hears p, b, m, decisions made
 # without the energy VAD that finds the pauses scored; raw and pp are the
 # regressor's own.
 set -euo pipefail
@@ -64,11 +65,11 @@ for d in "$@"; do
     ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate.ark" 2> "$tmp/log" ||
     err "bsc-postprocess --vad-rspecifier failed on $u: $(tail -2 "$tmp/log")"
   systems="raw pp gate"
-  if [ -s "$d/$u.amvad.ark" ]; then
-    # The acoustic model's silence as the gate: scored on the energy VAD's
-    # pauses, which it did not see.
+  if [ -s "$d/$u.amvad.ark" ] && [ -s "$d/$u.bilabial.ark" ]; then
+    # The acoustic model's gates (as animate.sh applies them): scored on the
+    # energy VAD's pauses, which they did not see.
     bsc-postprocess --config="$postprocess_config" --names="$names" --vad-rspecifier=ark:"$d/$u.amvad.ark" \
-      ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate_am.ark" 2> "$tmp/log" ||
+      --closure-rspecifier=ark:"$d/$u.bilabial.ark" ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate_am.ark" 2> "$tmp/log" ||
       err "bsc-postprocess with the AM's voice activity failed on $u: $(tail -2 "$tmp/log")"
     systems="$systems gate_am"
   else
