@@ -3,6 +3,7 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "bsc/bsc-visemes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -114,13 +115,14 @@ std::vector<std::string> VisemeTable::MixedVisemes(
     if (mixes) {
       std::ostringstream os;
       os << names_.Name(v) << " =";
-      bool first = true;
-      for (size_t k = 0; k < others.size(); ++k) {
-        if (x(k) < 1e-4) continue;
-        os << (first ? " " : " + ") << std::setprecision(2) << x(k) << " "
-           << names_.Name(others[k]);
-        first = false;
-      }
+      std::vector<size_t> order;
+      for (size_t k = 0; k < others.size(); ++k)
+        if (x(k) >= 1e-4) order.push_back(k);
+      std::stable_sort(order.begin(), order.end(),
+                       [&x](size_t a, size_t b) { return x(a) > x(b); });
+      for (size_t i = 0; i < order.size(); ++i)
+        os << (i == 0 ? " " : " + ") << std::setprecision(2) << x(order[i])
+           << " " << names_.Name(others[order[i]]);
       mixes->push_back(os.str());
     }
   }

@@ -37,7 +37,8 @@ int main(int argc, char *argv[]) {
     po.Register("names", &names_file,
                 "Names file of the input columns (required)");
     po.Register("table", &table_file,
-                "Viseme table: each viseme's ARKit pose");
+                "Viseme table: each viseme's ARKit pose (the default is relative "
+                "to the current directory, the top of the tree)");
     po.Register("viseme-names-out", &names_out,
                 "If set, write the output column names (the table's visemes) "
                 "here, one a line, for bsc-export --names");

@@ -1,3 +1,6 @@
 # bscbin: bsc-postprocess, compute-bsc-error, compute-mann-whitney,
-# bsc-export (which reads face models for glTF), bsc-import.
+# bsc-export (which reads face models for glTF), bsc-import, bsc-map-names,
+# bsc-to-visemes (ARKit BSCs to Oculus viseme weights by NNLS over the
+# visemes' poses), bsc-retarget (ARKit BSCs to any rig's controls by a
+# linear map).
 BIN_LIBS_bscbin := bsc
