@@ -26,6 +26,7 @@ rate, mono or not: it is converted to 16 kHz mono first.  Writes to <out-dir>:
                local/make_vad_dir.sh writes it; local/am_gates.sh)
   <utt>.csv    Live Link Face CSV (Unreal, Blender and Maya importers)
   <utt>.json   names, frame rate and frames
+  visemes/<utt>.{csv,json}  the 15 Oculus viseme weights per frame (bsc-to-visemes)
   <utt>.glb    glTF 2.0: the face with its blendshapes and the animation
   <utt>.png    jawOpen, mouthClose, mouthPucker, mouthFunnel over time
   <utt>.mp4    the rendered face (front and three-quarter) with the audio
@@ -74,7 +75,7 @@ done
 [ -e "$audio" ] || err "audio file $audio not found"
 [ -r "$audio" ] || err "audio file $audio cannot be read"
 command -v sox > /dev/null || err "sox not found (Debian package sox)"
-for b in compute-lmfb nnet-forward bsc-postprocess bsc-export bsc-map-names; do
+for b in compute-lmfb nnet-forward bsc-postprocess bsc-export bsc-map-names bsc-to-visemes; do
   command -v "$b" > /dev/null || err "$b not on PATH (build lipkit with make, then . ./path.sh)"
 done
 if [ -z "$utt" ]; then utt="$(basename "$audio")"; utt="${utt%.*}"; fi
@@ -119,6 +120,16 @@ frames="$(feat-to-len --print-args=false ark:"$out/$utt.bsc.ark" 2> /dev/null)"
 echo "$utt $dur" > "$out/utt2dur"
 bsc-export --format=livelink --names="$names" ark:"$out/$utt.bsc.ark" "$out" 2> "$out/log/export.log"
 bsc-export --format=json --names="$names" ark:"$out/$utt.bsc.ark" "$out" 2>> "$out/log/export.log"
+# The same animation as the 15 Oculus visemes (game and VRChat rigs):
+# non-negative weights summing to 1 per frame (bsc-to-visemes).
+mkdir -p "$out/visemes"
+bsc-to-visemes --names="$names" --table="$root/conf/visemes_arkit.txt" \
+  --viseme-names-out="$out/visemes/names.txt" ark:"$out/$utt.bsc.ark" ark:"$out/visemes/$utt.ark" \
+  2>> "$out/log/export.log" || err "bsc-to-visemes failed (see $out/log/export.log)"
+for fmt in csv json; do
+  bsc-export --format=$fmt --names="$out/visemes/names.txt" ark:"$out/visemes/$utt.ark" "$out/visemes" \
+    2>> "$out/log/export.log" || err "the viseme export failed (see $out/log/export.log)"
+done
 # The face model's columns: the predicted shapes, and the rest at rest (0).
 bsc-map-names --from-names="$names" --to-names="$names51" ark:"$out/$utt.bsc.ark" \
   ark:"$out/$utt.bsc51.ark" 2>> "$out/log/export.log"
