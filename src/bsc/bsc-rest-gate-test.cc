@@ -89,15 +89,30 @@ TEST(ComputeClosureGate, ClosesEveryRunHoweverShortWithRampsAtItsEnds) {
   EXPECT_THROW(ComputeClosureGate(opts, open, &gain), Error);
 }
 
-TEST(MultiplyGains, MultipliesFrameByFrameWithinTheTolerance) {
-  VectorF gain(4), other(3);
-  gain << 1, 0.5f, 1, 1;
-  other << 0.5f, 1, 0;
-  MultiplyGains(other, 1, &gain);  // frame 3 takes other's last value
-  const float want[] = {0.5f, 0.5f, 0, 0};
-  for (int t = 0; t < 4; ++t) EXPECT_EQ(gain(t), want[t]) << t;
-  EXPECT_THROW(MultiplyGains(other, 0, &gain), Error);
-  EXPECT_THROW(MultiplyGains(VectorF(), 5, &gain), Error);
+TEST(ApplyClosureGate, MovesTheFaceToThePoseWhereTheGainFalls) {
+  const BscNames names = BscNames::Parse("jawOpen\nmouthClose\nmouthPressLeft\n", "test");
+  const VectorF pose = ParseClosurePose("mouthClose=0.5,mouthPressLeft=0.25", names);
+  ASSERT_EQ(pose.size(), 3);
+  EXPECT_EQ(pose(0), 0.0f);
+  EXPECT_EQ(pose(1), 0.5f);
+  MatrixF bsc(3, 3);
+  bsc << 0.4f, 0, 0, 0.4f, 0, 0, 0.4f, 0, 0;
+  VectorF gain(3);
+  gain << 1, 0.5f, 0;
+  ApplyClosureGate(gain, pose, 0, &bsc);
+  EXPECT_FLOAT_EQ(bsc(0, 0), 0.4f);   // gain 1: untouched
+  EXPECT_FLOAT_EQ(bsc(1, 0), 0.2f);   // half way
+  EXPECT_FLOAT_EQ(bsc(1, 1), 0.25f);
+  EXPECT_FLOAT_EQ(bsc(2, 0), 0.0f);   // gain 0: the pose
+  EXPECT_FLOAT_EQ(bsc(2, 2), 0.25f);
+  EXPECT_THROW(ParseClosurePose("mouthSmileLeft=0.2", names), Error);
+  EXPECT_THROW(ParseClosurePose("mouthClose=1.5", names), Error);
+  EXPECT_THROW(ParseClosurePose("mouthClose=0.1,mouthClose=0.2", names), Error);
+  EXPECT_THROW(ParseClosurePose("mouthClose", names), Error);
+  EXPECT_EQ(ParseClosurePose("", names), VectorF::Zero(3));
+  MatrixF two(2, 3);
+  two.setZero();
+  EXPECT_THROW(ApplyClosureGate(gain, VectorF::Zero(2), 1, &two), Error);
 }
 
 TEST(ApplyRestGate, ScalesRowsAndToleratesAFewFrames) {

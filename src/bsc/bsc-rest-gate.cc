@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "base/log.h"
+#include "util/text-utils.h"
 
 namespace lipkit {
 
@@ -44,14 +45,6 @@ void ComputeClosureGate(const BscClosureGateOptions &opts, const VectorF &open,
   rest.frame_rate = opts.frame_rate;
   rest.ramp = std::round(opts.ramp * opts.frame_rate) / opts.frame_rate;
   ComputeRestGate(rest, open, gain);
-}
-
-void MultiplyGains(const VectorF &other, int32 tolerance, VectorF *gain) {
-  const Eigen::Index T = gain->size(), n = other.size();
-  if (n == 0 || std::abs(static_cast<long>(T - n)) > tolerance)
-    LK_ERR << "the gains have " << n << " and " << T << " frames (tolerance "
-           << tolerance << ")";
-  for (Eigen::Index t = 0; t < T; ++t) (*gain)(t) *= other(std::min(t, n - 1));
 }
 
 void BscRestGateOptions::Validate() const {
@@ -138,6 +131,57 @@ void PostprocessBscAtRest(const BscPostprocessOptions &opts,
   unclamped.clamp = false;
   PostprocessBsc(unclamped, scales, in, out);
   ApplyRestGate(gain, tolerance, out);
+  if (opts.clamp) *out = out->cwiseMax(opts.clamp_min).cwiseMin(opts.clamp_max);
+}
+
+VectorF ParseClosurePose(const std::string &spec, const BscNames &names) {
+  VectorF pose = VectorF::Zero(names.Dim());
+  std::vector<std::string> items;
+  SplitStringToVector(spec, ",", true, &items);
+  std::vector<bool> seen(names.Dim(), false);
+  for (const std::string &item : items) {
+    const size_t eq = item.find('=');
+    float v = 0.0f;
+    if (eq == std::string::npos || !ConvertStringToReal(item.substr(eq + 1), &v) ||
+        !(v >= 0.0f && v <= 1.0f))
+      LK_ERR << "--closure-pose: expected name=value with a value in [0, 1], "
+             << "got '" << item << "'";
+    const std::string name = item.substr(0, eq);
+    const int32 j = names.Index(name);
+    if (j < 0)
+      LK_ERR << "--closure-pose: " << name << " is not in " << names.Source();
+    if (seen[j]) LK_ERR << "--closure-pose: " << name << " is given twice";
+    seen[j] = true;
+    pose(j) = v;
+  }
+  return pose;
+}
+
+void ApplyClosureGate(const VectorF &gain, const VectorF &pose, int32 tolerance,
+                      MatrixF *bsc) {
+  const Eigen::Index T = bsc->rows();
+  if (pose.size() != bsc->cols())
+    LK_ERR << "the closure pose has " << pose.size() << " values, the BSCs "
+           << bsc->cols() << " columns";
+  if (std::abs(static_cast<long>(gain.size() - T)) > tolerance)
+    LK_ERR << "the closure decisions have " << gain.size() << " frames, the "
+           << "BSCs " << T << " (tolerance " << tolerance << ")";
+  if (T > 0 && gain.size() == 0) LK_ERR << "the closure decisions are empty";
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const float g = gain(std::min<Eigen::Index>(t, gain.size() - 1));
+    bsc->row(t) = g * bsc->row(t) + (1.0f - g) * pose.transpose();
+  }
+}
+
+void PostprocessBscGated(const BscPostprocessOptions &opts,
+                         const VectorD &scales, const VectorF *rest_gain,
+                         const VectorF *closure_gain, const VectorF &pose,
+                         int32 tolerance, const MatrixF &in, MatrixF *out) {
+  BscPostprocessOptions unclamped = opts;
+  unclamped.clamp = false;
+  PostprocessBsc(unclamped, scales, in, out);
+  if (closure_gain) ApplyClosureGate(*closure_gain, pose, tolerance, out);
+  if (rest_gain) ApplyRestGate(*rest_gain, tolerance, out);
   if (opts.clamp) *out = out->cwiseMax(opts.clamp_min).cwiseMin(opts.clamp_max);
 }
 

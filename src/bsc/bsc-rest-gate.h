@@ -17,10 +17,12 @@
 #ifndef LIPKIT_BSC_BSC_REST_GATE_H_
 #define LIPKIT_BSC_BSC_REST_GATE_H_
 
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "base/types.h"
+#include "bsc/bsc-names.h"
 #include "bsc/bsc-postprocess.h"
 #include "matrix/matrix-common.h"
 #include "util/options-itf.h"
@@ -65,10 +67,25 @@ void ComputeRestGate(const BscRestGateOptions &opts, const VectorF &voiced,
 void ComputeClosureGate(const BscClosureGateOptions &opts, const VectorF &open,
                         VectorF *gain);
 
-/// gain(t) *= other(t) for every frame of gain; other may be up to
-/// `tolerance` frames shorter or longer (its missing frames take its last
-/// value).  Throws otherwise or if other is empty.
-void MultiplyGains(const VectorF &other, int32 tolerance, VectorF *gain);
+/// The closure gate's pose from "name=value,name=value" (e.g. the PP line
+/// of conf/visemes_arkit.txt, comma-separated): a vector over `names`, 0 for
+/// the shapes it does not name.  Empty: the neutral face.  Throws, naming the
+/// entry, on a name not in `names`, a repeat or a value outside [0, 1].
+VectorF ParseClosurePose(const std::string &spec, const BscNames &names);
+
+/// bsc.row(t) = gain(t) bsc.row(t) + (1 - gain(t)) pose: where the closure
+/// gate's gain falls, the face moves to the closure pose.  Tolerates gain
+/// lengths as ApplyRestGate() does.
+void ApplyClosureGate(const VectorF &gain, const VectorF &pose, int32 tolerance,
+                      MatrixF *bsc);
+
+/// PostprocessBsc() with both gates, either of which may be null: the
+/// closure gate (towards `pose`) then the rest gate go in after the scaling
+/// and before the clamping.
+void PostprocessBscGated(const BscPostprocessOptions &opts,
+                         const VectorD &scales, const VectorF *rest_gain,
+                         const VectorF *closure_gain, const VectorF &pose,
+                         int32 tolerance, const MatrixF &in, MatrixF *out);
 
 /// bsc.row(t) *= gain(t).  gain may be up to `tolerance` frames shorter or
 /// longer than bsc (a different framing of the same audio): missing frames

@@ -50,14 +50,18 @@ int main(int argc, char *argv[]) {
     po.Register("names", &names_file,
                 "Names file of the input columns (required), e.g. "
                 "conf/bsc_names_speech32.txt");
-    std::string closure_rspecifier;
+    std::string closure_rspecifier, closure_pose_spec;
     BscClosureGateOptions closure_opts;
     closure_opts.Register(&po);
     po.Register("closure-rspecifier", &closure_rspecifier,
                 "Per-utterance closure decisions (0 where the lips close, 1 "
                 "elsewhere; compute-vad-from-posteriors with the p, b, m "
                 "phones): the face closes its lips there, however short the "
-                "run (with --vad-rspecifier, the two gains multiply)");
+                "run (with --vad-rspecifier, the two gates apply)");
+    po.Register("closure-pose", &closure_pose_spec,
+                "The face the closure gate moves to, name=value,... (e.g. "
+                "the PP line of conf/visemes_arkit.txt: pressed lips); "
+                "empty: the neutral face");
     po.Register("online", &online,
                 "Process frame by frame with the streaming post-processor");
     po.Read(argc, argv);
@@ -86,6 +90,9 @@ int main(int argc, char *argv[]) {
       LK_ERR << "cannot open --vad-rspecifier " << vad_rspecifier;
     BscNames names = BscNames::Read(names_file);
     VectorD scales = ComputeBscScales(opts, names);
+    const VectorF closure_pose = ParseClosurePose(closure_pose_spec, names);
+    if (!closure_pose_spec.empty() && closure_rspecifier.empty())
+      LK_ERR << "--closure-pose needs --closure-rspecifier";
     std::unique_ptr<OnlineBscPostprocessor> streamer;
     if (online) {
       streamer.reset(new OnlineBscPostprocessor(opts, scales));
@@ -116,7 +123,7 @@ int main(int argc, char *argv[]) {
           while (streamer->GetFrame(&frame))
             out.row(t_out++) = frame.transpose();
         } else if (vad_reader.IsOpen() || closure_reader.IsOpen()) {
-          VectorF gain;
+          VectorF gain, closure;
           if (vad_reader.IsOpen()) {
             if (!vad_reader.HasKey(key))
               LK_ERR << "no voice activity in " << vad_rspecifier;
@@ -125,12 +132,11 @@ int main(int argc, char *argv[]) {
           if (closure_reader.IsOpen()) {
             if (!closure_reader.HasKey(key))
               LK_ERR << "no closure decisions in " << closure_rspecifier;
-            VectorF closure;
             ComputeClosureGate(closure_opts, closure_reader.Value(key), &closure);
-            if (gain.size() == 0) gain.setOnes(closure.size());
-            MultiplyGains(closure, length_tolerance, &gain);
           }
-          PostprocessBscAtRest(opts, scales, gain, length_tolerance, in, &out);
+          PostprocessBscGated(opts, scales, vad_reader.IsOpen() ? &gain : nullptr,
+                              closure_reader.IsOpen() ? &closure : nullptr,
+                              closure_pose, length_tolerance, in, &out);
         } else {
           PostprocessBsc(opts, scales, in, &out);
         }

@@ -314,6 +314,19 @@ if run_stage 8; then
   for r in "${trained[@]}"; do cp exp/tune_pp/best.conf "$r/postprocess.conf"; done
   local/evaluate.sh --face "$generic" --train-labels scp:exp/av/train/bsc_fit.scp \
     data/av/test exp/av/test exp/eval "${trained[@]}"
+  # The animating system's curves read as Oculus visemes, against the true
+  # phones' visemes; the truth's own curves read the same way for scale.
+  if [ -s "exp/eval/$(basename "$anim_reg")/pp+gate.ark" ]; then
+    local/score_visemes.sh ark:"exp/eval/$(basename "$anim_reg")/pp+gate.ark" data/av/test/phones.ctm \
+      exp/eval/visemes > /dev/null
+    local/score_visemes.sh --names "$n51" scp:exp/av/test/bsc_true.scp data/av/test/phones.ctm \
+      exp/eval/visemes_truth > /dev/null
+    echo "run.sh: visemes of $(basename "$anim_reg")+pp+gate (the truth's curves in brackets):" \
+      "frame accuracy $(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes/visemes.tsv)" \
+      "($(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes_truth/visemes.tsv)), p/b/m read as PP" \
+      "$(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes/visemes.tsv)" \
+      "($(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes_truth/visemes.tsv)); exp/eval/visemes/confusion.png" >&2
+  fi
   # Curves and a side-by-side video of one test utterance: prediction | truth.
   show="$(basename "$anim_reg")"; what="$show"
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"

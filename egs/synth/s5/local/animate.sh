@@ -53,7 +53,7 @@ export LC_ALL=C
 root="$(cd "$here/../../../.." && pwd)"
 err() { echo "animate.sh: $*" >&2; exit 1; }
 have_am_vad=false
-[ -s "$dir/vad/am.nnet" ] && [ -s "$dir/vad/bilabial.conf" ] && have_am_vad=true
+[ -s "$dir/vad/am.nnet" ] && [ -s "$dir/vad/bilabial.conf" ] && [ -s "$dir/vad/closure_pose.txt" ] && have_am_vad=true
 case "$rest_gate" in
   auto) if $have_am_vad; then rest_gate=am; else rest_gate=none; fi ;;
   true) rest_gate=energy ;;   # the earlier boolean form
@@ -109,7 +109,8 @@ fi
 gate=()
 case "$rest_gate" in
   am) gate=(--vad-rspecifier=ark:"$out/$utt.amvad.ark")
-      $closure_gate && gate+=(--closure-rspecifier=ark:"$out/$utt.bilabial.ark") ;;
+      $closure_gate && gate+=(--closure-rspecifier=ark:"$out/$utt.bilabial.ark"
+                              --closure-pose="$(cat "$dir/vad/closure_pose.txt")") ;;
   energy) gate=(--vad-rspecifier=ark:"$out/$utt.vad.ark") ;;
 esac
 bsc-postprocess --config="$postprocess_config" --names="$names" "${gate[@]}" ark:"$out/$utt.raw.ark" \

@@ -125,12 +125,12 @@ for r in "$@"; do
   pp_used+=("$name: $(grep -v '^#' "$pp" | tr '\n' ' ')")
   variants=("pp_paper $paper_config" "pp $pp")
   gates="--vad-rspecifier=ark:$out/vad.ark"
-  if $rest_gate && [ -s "$r/vad/bilabial.conf" ]; then
+  if $rest_gate && [ -s "$r/vad/closure_pose.txt" ]; then
     # The AM's own decisions: the face at rest where it hears silence, the
     # lips closed where it hears p, b, m.
     "$here/am_gates.sh" "$r/vad" scp:"$data/feats.scp" "$d/am" 2> "$d/log.am_gates" ||
       err "the AM's gates failed (see $d/log.am_gates)"
-    gates="--vad-rspecifier=ark:$d/am.amvad.ark --closure-rspecifier=ark:$d/am.bilabial.ark"
+    gates="--vad-rspecifier=ark:$d/am.amvad.ark --closure-rspecifier=ark:$d/am.bilabial.ark --closure-pose=$(cat "$r/vad/closure_pose.txt")"
   fi
   $rest_gate && variants+=("pp+gate $pp $gates")
   for v in "${variants[@]}"; do

@@ -65,11 +65,12 @@ for d in "$@"; do
     ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate.ark" 2> "$tmp/log" ||
     err "bsc-postprocess --vad-rspecifier failed on $u: $(tail -2 "$tmp/log")"
   systems="raw pp gate"
-  if [ -s "$d/$u.amvad.ark" ] && [ -s "$d/$u.bilabial.ark" ]; then
+  if [ -s "$d/$u.amvad.ark" ] && [ -s "$d/$u.bilabial.ark" ] && [ -s "$reg/vad/closure_pose.txt" ]; then
     # The acoustic model's gates (as animate.sh applies them): scored on the
     # energy VAD's pauses, which they did not see.
     bsc-postprocess --config="$postprocess_config" --names="$names" --vad-rspecifier=ark:"$d/$u.amvad.ark" \
-      --closure-rspecifier=ark:"$d/$u.bilabial.ark" ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate_am.ark" 2> "$tmp/log" ||
+      --closure-rspecifier=ark:"$d/$u.bilabial.ark" --closure-pose="$(cat "$reg/vad/closure_pose.txt")" \
+      ark:"$d/$u.raw.ark" ark:"$tmp/$u.gate_am.ark" 2> "$tmp/log" ||
       err "bsc-postprocess with the AM's voice activity failed on $u: $(tail -2 "$tmp/log")"
     systems="$systems gate_am"
   else
