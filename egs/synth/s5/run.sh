@@ -328,13 +328,15 @@ if run_stage 8; then
       "($(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes_truth/visemes.tsv)); exp/eval/visemes/confusion.png" >&2
   fi
   # Curves and a side-by-side video of one test utterance: prediction | truth.
-  show="$(basename "$anim_reg")"; what="$show"
+  # What animate.sh writes: post-processed, with the AM's gates.
+  show="$(basename "$anim_reg")"; what="$show"; tag=pp+gate
+  [ -s "exp/eval/$show/$tag.ark" ] || tag=pp
   utt="$(head -n 1 data/av/test/feats.scp | awk '{ print $1 }')"
-  bsc-map-names --from-names="$s32" --to-names="$n51" ark:"exp/eval/$show/pp.ark" \
+  bsc-map-names --from-names="$s32" --to-names="$n51" ark:"exp/eval/$show/$tag.ark" \
     ark:"exp/eval/$show/pp51.ark" 2> exp/eval/log/map.log
   utils/plot_bsc.sh --names "$s32" --compare scp:exp/av/test/bsc_true.scp --compare-names "$n51" \
-    --labels predicted,truth --title "$utt: $what prediction (post-processed) and truth" \
-    ark:"exp/eval/$show/pp.ark" "$utt" exp/eval/curves_"$utt".png 2> exp/eval/log/plot.log
+    --labels predicted,truth --title "$utt: $what prediction ($tag) and truth" \
+    ark:"exp/eval/$show/$tag.ark" "$utt" exp/eval/curves_"$utt".png 2> exp/eval/log/plot.log
   wav="$(awk -v u="$utt" '$1 == u { print $2 }' data/av/test/wav.scp)"
   # shellcheck disable=SC2086
   utils/make_video.sh $render --compare scp:exp/av/test/bsc_true.scp "$generic" \
