@@ -107,9 +107,12 @@ int main(int argc, char *argv[]) {
     int64 num_done = 0, num_fail = 0, num_frames = 0, num_cues = 0;
     int64 shortest = -1;  // shortest cue written, in centiseconds
     MatrixD cost;
+    const MatrixF no_frames(0, names.Dim());
     for (; !reader.Done(); reader.Next()) {
       const std::string &key = reader.Key();
-      const MatrixF &in = reader.Value();
+      // An empty utterance may come as 0 x 0 (Kaldi's empty matrix).
+      const MatrixF &in = reader.Value().rows() == 0 ? no_frames
+                                                     : reader.Value();
       if (in.cols() != names.Dim()) {
         LK_WARN << "Key '" << key << "': " << in.cols() << " columns, but "
                 << names_file << " has " << names.Dim() << " names";
