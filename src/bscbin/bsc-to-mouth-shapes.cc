@@ -31,8 +31,8 @@ int main(int argc, char *argv[]) {
         "frames, and the runs become cues in whole centiseconds.  Writes\n"
         "<out-dir>/<key>.tsv, .json or .xml per utterance, byte-compatible\n"
         "with Rhubarb's exporters (tsv: '<start>\\t<shape>' lines and a last\n"
-        "'<end>\\tX'; json and xml: metadata soundFile and duration, then\n"
-        "mouthCues with start, end and value).\n"
+        "'<end>\\tX', A without X; json and xml: metadata soundFile and\n"
+        "duration, then mouthCues with start, end and value).\n"
         "\n"
         "Usage: bsc-to-mouth-shapes [options] --names=<names-file> "
         "<bsc-rspecifier> <out-dir>\n"
@@ -98,12 +98,12 @@ int main(int argc, char *argv[]) {
         LK_LOG << "Shape " << MouthShapeLetter(s) << " has no pose in "
                << table.Source() << " and is never chosen";
     const std::string out_dir = po.GetArg(2);
-    MakeDirectories(out_dir);
     const std::string ext = "." + format;
     const bool key_in_sound_file =
         sound_file.find("{key}") != std::string::npos;
 
     SequentialBaseFloatMatrixReader reader(po.GetArg(1));
+    MakeDirectories(out_dir);  // once the input has opened
     int64 num_done = 0, num_fail = 0, num_frames = 0, num_cues = 0;
     int64 shortest = -1;  // shortest cue written, in centiseconds
     MatrixD cost;
