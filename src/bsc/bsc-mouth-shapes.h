@@ -34,7 +34,8 @@
 // whole centiseconds, Rhubarb's time unit: a boundary after frame k-1 is at
 // floor(100 k / frame_rate) cs, so the last cue ends at the duration
 // truncated to 0.01 s, as Rhubarb's does; a cue that this leaves empty is
-// dropped (only at frame rates over 100, or without a hold).
+// dropped (only a run shorter than 0.01 s can be: above 100 fps, with a
+// hold under 0.01 s).
 //
 // The writers reproduce Rhubarb 1.x's tsv, json and xml exporters byte for
 // byte (times "%.2f" of whole centiseconds; json strings escaped as
