@@ -27,6 +27,7 @@ rate, mono or not: it is converted to 16 kHz mono first.  Writes to <out-dir>:
   <utt>.csv    Live Link Face CSV (Unreal, Blender and Maya importers)
   <utt>.json   names, frame rate and frames
   visemes/<utt>.{csv,json}  the 15 Oculus viseme weights per frame (bsc-to-visemes)
+  mouth/<utt>.{tsv,json,xml}  Rhubarb Lip Sync mouth shapes A-H, X (bsc-to-mouth-shapes)
   <utt>.glb    glTF 2.0: the face with its blendshapes and the animation
   <utt>.png    jawOpen, mouthClose, mouthPucker, mouthFunnel over time
   <utt>.mp4    the rendered face (front and three-quarter) with the audio
@@ -75,7 +76,7 @@ done
 [ -e "$audio" ] || err "audio file $audio not found"
 [ -r "$audio" ] || err "audio file $audio cannot be read"
 command -v sox > /dev/null || err "sox not found (Debian package sox)"
-for b in compute-lmfb nnet-forward bsc-postprocess bsc-export bsc-map-names bsc-to-visemes; do
+for b in compute-lmfb nnet-forward bsc-postprocess bsc-export bsc-map-names bsc-to-visemes bsc-to-mouth-shapes; do
   command -v "$b" > /dev/null || err "$b not on PATH (build lipkit with make, then . ./path.sh)"
 done
 if [ -z "$utt" ]; then utt="$(basename "$audio")"; utt="${utt%.*}"; fi
@@ -130,6 +131,12 @@ bsc-to-visemes --names="$names" --table="$root/conf/visemes_arkit.txt" \
 for fmt in csv json; do
   bsc-export --format=$fmt --names="$out/visemes/names.txt" ark:"$out/visemes/$utt.ark" "$out/visemes" \
     2>> "$out/log/export.log" || err "the viseme export failed (see $out/log/export.log)"
+done
+# ... and as Rhubarb Lip Sync's mouth shapes (2D animation tools).
+for fmt in tsv json xml; do
+  bsc-to-mouth-shapes --output-format=$fmt --names="$names" --table="$root/conf/mouth_shapes_arkit.txt" \
+    --sound-file="$(basename "$audio")" ark:"$out/$utt.bsc.ark" "$out/mouth" 2>> "$out/log/export.log" ||
+    err "bsc-to-mouth-shapes failed (see $out/log/export.log)"
 done
 # The face model's columns: the predicted shapes, and the rest at rest (0).
 bsc-map-names --from-names="$names" --to-names="$names51" ark:"$out/$utt.bsc.ark" \
