@@ -168,8 +168,9 @@ TEST(Nnls, MatchesExhaustiveActiveSetSearch) {
     double best = ExhaustiveNnls(A, b, &xe);
     EXPECT_TRUE(r.converged) << "trial " << trial;
     EXPECT_NEAR(obj, best, 1e-10 * std::max(1.0, best)) << "trial " << trial;
-    if (m >= n + 4)
+    if (m >= n + 4) {
       EXPECT_LT((x - xe).cwiseAbs().maxCoeff(), 1e-8) << "trial " << trial;
+    }
     ExpectKkt(A, b, x, 1e-9);
     for (int j = 0; j < n; ++j) num_nonzero_active += (x(j) == 0 && xe(j) == 0);
   }
