@@ -325,7 +325,9 @@ if run_stage 8; then
       "frame accuracy $(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes/visemes.tsv)" \
       "($(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes_truth/visemes.tsv)), p/b/m read as PP" \
       "$(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes/visemes.tsv)" \
-      "($(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes_truth/visemes.tsv)); exp/eval/visemes/confusion.png" >&2
+      "($(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes_truth/visemes.tsv)), as Rhubarb's A" \
+      "$(awk '$1 == "bilabial_as_A" { print $2 }' exp/eval/visemes/visemes.tsv)" \
+      "($(awk '$1 == "bilabial_as_A" { print $2 }' exp/eval/visemes_truth/visemes.tsv)); exp/eval/visemes/confusion.png" >&2
   fi
   # Curves and a side-by-side video of one test utterance: prediction | truth.
   # What animate.sh writes: post-processed, with the AM's gates.

@@ -5,8 +5,9 @@
 # largest weight, and each frame's true viseme is that of the phone at the
 # frame's centre (conf/arpabet_to_oculus.txt).  Writes <out-dir>/visemes.tsv
 # (frame accuracy, the share of the middle half of p, b, m frames read as
-# PP), <out-dir>/confusion.tsv (rows: the truth, shares of each row) and
-# <out-dir>/confusion.png.
+# PP, and as Rhubarb's closed mouth A by bsc-to-mouth-shapes),
+# <out-dir>/confusion.tsv (rows: the truth, shares of each row),
+# <out-dir>/confusion.png and the mouth-shape cues <out-dir>/mouth/<utt>.tsv.
 set -euo pipefail
 names=""
 frame_rate=60
@@ -59,4 +60,19 @@ gnuplot -e "set terminal pngcairo size 640,600; set output '$out/confusion.png';
   set cbrange [0:1]; set palette defined (0 'white', 1 'dark-blue'); unset key;
   plot '$out/confusion.dat' using 2:1:3 with image" 2> "$out/plot.log" || err "gnuplot failed (see $out/plot.log)"
 rm -f "$out/confusion.dat"
+# Rhubarb's mouth shapes of the same curves: the share of p/b/m middle
+# frames whose cue is A, the closed mouth.
+bsc-to-mouth-shapes --output-format=tsv --names="$names" --table="$root/conf/mouth_shapes_arkit.txt" \
+  "$bsc" "$out/mouth" 2> "$out/bsc-to-mouth-shapes.log" || err "bsc-to-mouth-shapes failed (see $out/bsc-to-mouth-shapes.log)"
+for f in "$out"/mouth/*.tsv; do
+  awk -v u="$(basename "$f" .tsv)" '{ print u, $1, $2 }' "$f"
+done | awk -v tsv="$out/visemes.tsv" '
+  FILENAME == ARGV[1] { if ($5 ~ /^[PBM](_[BIES])?$/) { n = ++nb[$1]; bs[$1, n] = $3 + $4 / 4; be[$1, n] = $3 + 3 * $4 / 4 } next }
+  { n = ++nc[$1]; ct[$1, n] = $2; cs[$1, n] = $3 }
+  END { for (u in nb) for (k = 1; k <= nb[u]; k++) {
+      # frames whose centre lies in the middle half of the phone
+      for (t = int(bs[u, k] * 60); (t + 0.5) / 60 < be[u, k]; t++) { c = (t + 0.5) / 60; if (c < bs[u, k]) continue
+        shape = ""; for (j = 1; j <= nc[u]; j++) if (ct[u, j] <= c) shape = cs[u, j]; else break
+        tot++; if (shape == "A") hit++ } }
+    printf "bilabial_as_A\t%.4f\n", tot ? hit / tot : 0 >> tsv }' "$ctm" -
 cat "$out/visemes.tsv"
