@@ -163,18 +163,11 @@ MouthShapeClassifier::MouthShapeClassifier(const MouthShapeTable &table,
                                            const BscNames &input)
     : input_dim_(input.Dim()), poses_(table.Poses()),
       pose_shapes_(table.PoseShapes()), input_names_(input.Names()) {
-  std::set<std::string> used;
-  for (const std::string &s : table.Shapes()) {
-    int32 c = input.Index(s);
-    column_.push_back(c);
-    if (c < 0)
-      missing_.push_back(s);
-    else
-      ++num_used_;
-    used.insert(s);
-  }
-  for (const std::string &n : input.Names())
-    if (!used.count(n)) ignored_.push_back(n);
+  ShapeColumns m = MatchShapeColumns(table.Shapes(), input);
+  column_ = std::move(m.column);
+  missing_ = std::move(m.missing);
+  ignored_ = std::move(m.ignored);
+  num_used_ = m.num_used;
 }
 
 void MouthShapeClassifier::Costs(const MatrixF &bsc, const MouthShapeSet &set,

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "base/log.h"
 #include "bsc/bsc-formats.h"
@@ -153,18 +154,11 @@ VisemeSolver::VisemeSolver(const VisemeTable &table, const BscNames &input,
   opts.Validate();
   const int32 S = static_cast<int32>(table.Shapes().size());
   const int32 V = table.NumVisemes();
-  std::set<std::string> used;
-  for (const std::string &s : table.Shapes()) {
-    int32 c = input.Index(s);
-    column_.push_back(c);
-    if (c < 0)
-      missing_.push_back(s);
-    else
-      ++num_used_;
-    used.insert(s);
-  }
-  for (const std::string &n : input.Names())
-    if (!used.count(n)) ignored_.push_back(n);
+  ShapeColumns m = MatchShapeColumns(table.Shapes(), input);
+  column_ = std::move(m.column);
+  missing_ = std::move(m.missing);
+  ignored_ = std::move(m.ignored);
+  num_used_ = m.num_used;
   const int32 R = opts.ridge > 0 ? V : 0;
   system_.setZero(S + R + 1, V);
   system_.topRows(S) = poses_;

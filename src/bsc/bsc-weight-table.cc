@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "base/log.h"
@@ -77,6 +78,24 @@ WeightTable WeightTable::Read(const std::string &rxfilename,
 
 std::string WeightTable::Where(const WeightTableEntry &e) const {
   return source + ":" + std::to_string(e.line);
+}
+
+ShapeColumns MatchShapeColumns(const std::vector<std::string> &table_shapes,
+                               const BscNames &input) {
+  ShapeColumns m;
+  std::set<std::string> used;
+  for (const std::string &s : table_shapes) {
+    const int32 c = input.Index(s);
+    m.column.push_back(c);
+    if (c < 0)
+      m.missing.push_back(s);
+    else
+      ++m.num_used;
+    used.insert(s);
+  }
+  for (const std::string &n : input.Names())
+    if (!used.count(n)) m.ignored.push_back(n);
+  return m;
 }
 
 }  // namespace lipkit

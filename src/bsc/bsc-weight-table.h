@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "base/types.h"
+#include "bsc/bsc-names.h"
 
 namespace lipkit {
 
@@ -44,6 +45,18 @@ struct WeightTable {
   /// "<source>:<line>" of an entry, for messages.
   std::string Where(const WeightTableEntry &e) const;
 };
+
+/// Where a table's ARKit shapes are among an input's columns.
+struct ShapeColumns {
+  std::vector<int32> column;         ///< shape k's input column, or -1
+  std::vector<std::string> missing;  ///< table shapes the input lacks
+  std::vector<std::string> ignored;  ///< input shapes the table does not use
+  int32 num_used = 0;                ///< table shapes the input has
+};
+
+/// Matches `table_shapes` against the input's names (exact case).
+ShapeColumns MatchShapeColumns(const std::vector<std::string> &table_shapes,
+                               const BscNames &input);
 
 }  // namespace lipkit
 
