@@ -321,6 +321,13 @@ if run_stage 8; then
       exp/eval/visemes > /dev/null
     local/score_visemes.sh --names "$n51" scp:exp/av/test/bsc_true.scp data/av/test/phones.ctm \
       exp/eval/visemes_truth > /dev/null
+    # What a text-aware tool can do: the transcripts force-aligned with the
+    # GMM-HMM, each phone's viseme.
+    gmm=exp/tri3; [ "$am_targets" = mono ] && gmm=exp/mono
+    local/align_phones.sh data/av/test data/lang "$gmm" exp/align_av_test exp/align_av_test/phones.ctm 2>&1 |
+      tail -n 1 >&2
+    local/score_visemes.sh --reading-ctm exp/align_av_test/phones.ctm - data/av/test/phones.ctm \
+      exp/eval/visemes_aligned > /dev/null
     echo "run.sh: visemes of $(basename "$anim_reg")+pp+gate (the truth's curves in brackets):" \
       "frame accuracy $(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes/visemes.tsv)" \
       "($(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes_truth/visemes.tsv)), p/b/m read as PP" \
@@ -328,6 +335,9 @@ if run_stage 8; then
       "($(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes_truth/visemes.tsv)), as Rhubarb's A" \
       "$(awk '$1 == "bilabial_as_A" { print $2 }' exp/eval/visemes/visemes.tsv)" \
       "($(awk '$1 == "bilabial_as_A" { print $2 }' exp/eval/visemes_truth/visemes.tsv)); exp/eval/visemes/confusion.png" >&2
+    echo "run.sh: visemes of a forced alignment of the text ($gmm): frame accuracy" \
+      "$(awk '$1 == "viseme_accuracy" { print $2 }' exp/eval/visemes_aligned/visemes.tsv), p/b/m as PP" \
+      "$(awk '$1 == "bilabial_as_PP" { print $2 }' exp/eval/visemes_aligned/visemes.tsv)" >&2
   fi
   # Curves and a side-by-side video of one test utterance: prediction | truth.
   # What animate.sh writes: post-processed, with the AM's gates.
@@ -382,6 +392,12 @@ if run_stage 9; then
   local/score_real.sh --face "$generic" "$anim_reg" exp/animate/real.tsv "${score_dirs[@]}" \
     > exp/animate/real.md 2> exp/animate/score_real.log || err "scoring the real clips failed (see exp/animate/score_real.log)"
   echo "run.sh: real speech, closed lips in pauses and open lips in speech (pauses from the energy VAD): exp/animate/real.md" >&2
+  for d in exp/animate/*/; do
+    u="$(basename "$d")"
+    [ -s "$d/mouth/$u.tsv" ] || continue
+    echo "run.sh: $u: $(awk 'NR > 1 { n++ } END { print n + 0 }' "$d/visemes/$u.csv") frames of visemes ($d""visemes/$u.csv)," \
+      "$(wc -l < "$d/mouth/$u.tsv") mouth-shape cues ($d""mouth/$u.{tsv,json,xml}): $(cut -f 2 "$d/mouth/$u.tsv" | head -n 12 | tr '\n' ' ')..." >&2
+  done
   grep '^| all ' exp/animate/real.md >&2
 fi
 
