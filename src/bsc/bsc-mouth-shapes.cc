@@ -7,12 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <set>
 #include <utility>
 
 #include "base/log.h"
-#include "bsc/bsc-formats.h"
 #include "bsc/bsc-visemes.h"
 #include "bsc/bsc-weight-table.h"
 #include "util/kaldi-io.h"
@@ -23,16 +21,6 @@ namespace {
 
 const char kLetters[kNumMouthShapes + 1] = "ABCDEFGHX";
 
-// ARKit's name for a name that differs from one only in case, or "".
-std::string ArkitNameIgnoringCase(const std::string &name) {
-  const std::string lower = AsciiLower(name);
-  for (int32 k = 0; k < kLiveLinkNumBlendshapes; ++k) {
-    std::string n = LiveLinkFaceColumns()[k];  // "JawOpen"
-    n[0] = static_cast<char>(n[0] - 'A' + 'a');
-    if (AsciiLower(n) == lower) return n;
-  }
-  return "";
-}
 
 }  // namespace
 
@@ -101,7 +89,6 @@ MouthShapeTable MouthShapeTable::Parse(const std::string &text,
   WeightTable t = WeightTable::Parse(text, source, "pose", "shape");
   MouthShapeTable table;
   table.source_ = source;
-  std::map<std::string, int32> shape_index;
   for (const WeightTableEntry &e : t.entries) {
     MouthShape shape;
     const std::string &label = e.name;
@@ -122,34 +109,14 @@ MouthShapeTable MouthShapeTable::Parse(const std::string &text,
     }
     table.labels_.push_back(label);
     table.pose_shapes_.push_back(shape);
-    for (const auto &term : e.terms) {
-      if (!IsArkitShapeName(term.first)) {
-        std::string right = ArkitNameIgnoringCase(term.first);
-        LK_ERR << t.Where(e) << ": pose '" << label
-               << "': unknown ARKit blendshape '" << term.first << "'"
-               << (right.empty() ? "" : " (did you mean '" + right + "'?)");
-      }
-      if (!(term.second >= 0.0 && term.second <= 1.0))
-        LK_ERR << t.Where(e) << ": pose '" << label << "': weight of '"
-               << term.first << "' must be in [0, 1], got " << term.second;
-      if (!shape_index.count(term.first)) {
-        shape_index[term.first] = static_cast<int32>(table.shapes_.size());
-        table.shapes_.push_back(term.first);
-      }
-    }
   }
+  ArkitPosesOfTable(t, "pose", &table.shapes_, &table.poses_);
   for (int i = 0; i < kNumMouthShapes; ++i) {
     MouthShape s = static_cast<MouthShape>(i);
     if (!IsExtendedMouthShape(s) && !table.HasPoseFor(s))
       LK_ERR << source << ": no pose for the basic mouth shape "
              << MouthShapeLetter(s) << " (each of A-F needs one)";
   }
-  table.poses_.setZero(static_cast<Eigen::Index>(table.shapes_.size()),
-                       static_cast<Eigen::Index>(t.entries.size()));
-  for (size_t p = 0; p < t.entries.size(); ++p)
-    for (const auto &term : t.entries[p].terms)
-      table.poses_(shape_index[term.first], static_cast<Eigen::Index>(p)) =
-          term.second;
   return table;
 }
 

@@ -53,35 +53,42 @@ VisemeTable VisemeTable::Parse(const std::string &text,
   VisemeTable table;
   table.source_ = source;
   std::vector<std::string> names;
+  for (const WeightTableEntry &e : t.entries) names.push_back(e.name);
+  ArkitPosesOfTable(t, "viseme", &table.shapes_, &table.poses_);
+  table.names_ = BscNames(names, source);
+  return table;
+}
+
+void ArkitPosesOfTable(const WeightTable &t, const std::string &entry_what,
+                       std::vector<std::string> *shapes, MatrixD *poses) {
+  shapes->clear();
   std::map<std::string, int32> shape_index;
   for (const WeightTableEntry &e : t.entries) {
-    names.push_back(e.name);
     for (const auto &term : e.terms) {
       if (!IsArkitShapeName(term.first)) {
         auto it = ArkitNamesByLower().find(AsciiLower(term.first));
         std::string hint = it != ArkitNamesByLower().end()
                                ? " (did you mean '" + it->second + "'?)"
                                : "";
-        LK_ERR << t.Where(e) << ": viseme '" << e.name
+        LK_ERR << t.Where(e) << ": " << entry_what << " '" << e.name
                << "': unknown ARKit blendshape '" << term.first << "'" << hint;
       }
       if (!(term.second >= 0.0 && term.second <= 1.0))
-        LK_ERR << t.Where(e) << ": viseme '" << e.name << "': weight of '"
-               << term.first << "' must be in [0, 1], got " << term.second;
+        LK_ERR << t.Where(e) << ": " << entry_what << " '" << e.name
+               << "': weight of '" << term.first << "' must be in [0, 1], got "
+               << term.second;
       if (!shape_index.count(term.first)) {
-        shape_index[term.first] = static_cast<int32>(table.shapes_.size());
-        table.shapes_.push_back(term.first);
+        shape_index[term.first] = static_cast<int32>(shapes->size());
+        shapes->push_back(term.first);
       }
     }
   }
-  table.names_ = BscNames(names, source);
-  table.poses_.setZero(static_cast<Eigen::Index>(table.shapes_.size()),
-                       static_cast<Eigen::Index>(names.size()));
+  poses->setZero(static_cast<Eigen::Index>(shapes->size()),
+                 static_cast<Eigen::Index>(t.entries.size()));
   for (size_t v = 0; v < t.entries.size(); ++v)
     for (const auto &term : t.entries[v].terms)
-      table.poses_(shape_index[term.first], static_cast<Eigen::Index>(v)) =
+      (*poses)(shape_index[term.first], static_cast<Eigen::Index>(v)) =
           term.second;
-  return table;
 }
 
 std::vector<std::string> VisemeTable::MixedVisemes(

@@ -43,6 +43,7 @@
 
 #include "base/types.h"
 #include "bsc/bsc-names.h"
+#include "bsc/bsc-weight-table.h"
 #include "matrix/matrix-common.h"
 #include "util/options-itf.h"
 
@@ -50,6 +51,15 @@ namespace lipkit {
 
 /// True if `name` is one of ARKit's 52 blendshape names (exact case).
 bool IsArkitShapeName(const std::string &name);
+
+/// The ARKit poses of a weight table (conf/visemes_arkit.txt,
+/// conf/mouth_shapes_arkit.txt): *shapes gets the shapes its entries name,
+/// in first-use order, and *poses their weights, shapes x entries.  Throws,
+/// naming the line and the entry ("<entry_what> '<name>'"), on a name that
+/// is not ARKit's (with the right case where only the case is wrong) or a
+/// weight outside [0, 1].
+void ArkitPosesOfTable(const WeightTable &table, const std::string &entry_what,
+                       std::vector<std::string> *shapes, MatrixD *poses);
 
 /// The viseme poses of a table such as conf/visemes_arkit.txt.
 class VisemeTable {
