@@ -3,7 +3,6 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "bsc/bsc-names.h"
 
-#include <sstream>
 
 #include "base/log.h"
 #include "util/kaldi-io.h"
@@ -57,20 +56,12 @@ BscNames::BscNames(const std::vector<std::string> &names,
 BscNames BscNames::Parse(const std::string &text, const std::string &source) {
   std::vector<std::string> names;
   std::vector<int32> lines;
-  std::istringstream is(text);
-  std::string line;
-  int32 line_no = 0;
-  while (std::getline(is, line)) {
-    ++line_no;
-    size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    Trim(&line);
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    SplitStringToVector(line, " \t\r", true, &fields);
+  for (const ContentLine &c : ContentLines(text)) {
+    const int32 line_no = c.line_no;
+    const std::vector<std::string> &fields = c.fields;
     if (fields.size() != 1)
       LK_ERR << source << ":" << line_no
-             << ": expected one blendshape name, got '" << line << "'";
+             << ": expected one blendshape name, got '" << c.text << "'";
     for (size_t k = 0; k < names.size(); ++k)
       if (names[k] == fields[0])
         LK_ERR << source << ":" << line_no << ": duplicate blendshape name '"

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "base/log.h"
 #include "util/kaldi-io.h"
@@ -21,17 +20,9 @@ WeightTable WeightTable::Parse(const std::string &text,
   WeightTable table;
   table.source = source;
   std::map<std::string, int32> first_line;
-  std::istringstream is(text);
-  std::string line;
-  int32 line_no = 0;
-  while (std::getline(is, line)) {
-    ++line_no;
-    size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    Trim(&line);
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    SplitStringToVector(line, " \t\r", true, &fields);
+  for (const ContentLine &c : ContentLines(text)) {
+    const int32 line_no = c.line_no;
+    const std::vector<std::string> &fields = c.fields;
     WeightTableEntry e;
     e.name = fields[0];
     e.line = line_no;

@@ -76,4 +76,17 @@ TEST(TextUtils, ParseIndexList) {
 }
 
 }  // namespace
+TEST(TextUtils, ContentLinesDropCommentsAndBlankLines) {
+  const std::vector<ContentLine> c =
+      ContentLines("# header\n\n  jawOpen  # a comment\nPP a=1\tb=0.5\r\n   \n#\n");
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].line_no, 3);
+  EXPECT_EQ(c[0].text, "jawOpen");
+  EXPECT_EQ(c[0].fields, std::vector<std::string>({"jawOpen"}));
+  EXPECT_EQ(c[1].line_no, 4);
+  EXPECT_EQ(c[1].fields, std::vector<std::string>({"PP", "a=1", "b=0.5"}));
+  EXPECT_TRUE(ContentLines("").empty());
+  EXPECT_TRUE(ContentLines("# only\n\n").empty());
+}
+
 }  // namespace lipkit

@@ -3,6 +3,10 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "util/text-utils.h"
 
+#include <utility>
+
+#include <sstream>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -143,6 +147,26 @@ std::vector<int32> ParseIndexList(const std::string &spec, const std::string &wh
     if (colon != std::string::npos) b = index(item.substr(colon + 1));
     if (a > b) LK_ERR << "Bad range " << item << " in '" << spec << "'";
     for (int32 i = a; i <= b; ++i) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<ContentLine> ContentLines(const std::string &text) {
+  std::vector<ContentLine> out;
+  std::istringstream is(text);
+  std::string line;
+  int32 line_no = 0;
+  while (std::getline(is, line)) {
+    ++line_no;
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    Trim(&line);
+    if (line.empty()) continue;
+    ContentLine c;
+    c.line_no = line_no;
+    c.text = line;
+    SplitStringToVector(line, " \t\r", true, &c.fields);
+    out.push_back(std::move(c));
   }
   return out;
 }

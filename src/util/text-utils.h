@@ -38,6 +38,19 @@ std::vector<int32> ParseIndexList(const std::string &spec, const std::string &wh
 /// (valid as a table key).
 bool IsToken(const std::string &str);
 
+/// One line of a text file with '#' comments: its 1-based number, its text
+/// without the comment and the surrounding blanks, and its fields (split on
+/// blanks).
+struct ContentLine {
+  int32 line_no = 0;
+  std::string text;
+  std::vector<std::string> fields;
+};
+
+/// The lines of `text` that are not empty once comments and blanks are
+/// gone, in order.
+std::vector<ContentLine> ContentLines(const std::string &text);
+
 /// Splits "key rest-of-line" at the first run of whitespace.
 void SplitFirstToken(const std::string &line, std::string *first,
                      std::string *rest);
