@@ -129,4 +129,32 @@ TEST(ApplyRestGate, ScalesRowsAndToleratesAFewFrames) {
 }
 
 }  // namespace
+// The gates go in after the scaling and before the clamping: a peak scaled
+// past 1 falls with the gain instead of sitting at 1; the closure gate's
+// pose comes before the rest gate's gain.
+TEST(PostprocessBscGated, GatesBetweenScalingAndClamping) {
+  BscPostprocessOptions opts;
+  opts.median_window = 1;
+  opts.bias_window = 0;
+  const VectorD scales = VectorD::Constant(2, 2.0);
+  MatrixF in(3, 2), out;
+  in << 0.8f, 0.1f, 0.8f, 0.1f, 0.8f, 0.1f;
+  VectorF rest(3), closure(3), pose(2);
+  rest << 1, 0.5f, 1;
+  closure << 1, 1, 0;
+  pose << 0.3f, 0.6f;
+  PostprocessBscGated(opts, scales, &rest, nullptr, pose, 0, in, &out);
+  EXPECT_FLOAT_EQ(out(0, 0), 1.0f);  // 1.6, clamped
+  EXPECT_FLOAT_EQ(out(1, 0), 0.8f);  // 1.6 x 0.5, not 1 x 0.5
+  EXPECT_FLOAT_EQ(out(1, 1), 0.1f);
+  PostprocessBscGated(opts, scales, &rest, &closure, pose, 0, in, &out);
+  EXPECT_FLOAT_EQ(out(2, 0), 0.3f);  // the pose
+  EXPECT_FLOAT_EQ(out(2, 1), 0.6f);
+  EXPECT_FLOAT_EQ(out(1, 0), 0.8f);
+  PostprocessBscGated(opts, scales, nullptr, nullptr, pose, 0, in, &out);
+  MatrixF plain;
+  PostprocessBsc(opts, scales, in, &plain);
+  EXPECT_EQ(out, plain);
+}
+
 }  // namespace lipkit

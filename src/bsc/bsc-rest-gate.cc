@@ -124,16 +124,6 @@ void ApplyRestGate(const VectorF &gain, int32 tolerance, MatrixF *bsc) {
     bsc->row(t) *= gain(std::min<Eigen::Index>(t, gain.size() - 1));
 }
 
-void PostprocessBscAtRest(const BscPostprocessOptions &opts,
-                          const VectorD &scales, const VectorF &gain,
-                          int32 tolerance, const MatrixF &in, MatrixF *out) {
-  BscPostprocessOptions unclamped = opts;
-  unclamped.clamp = false;
-  PostprocessBsc(unclamped, scales, in, out);
-  ApplyRestGate(gain, tolerance, out);
-  if (opts.clamp) *out = out->cwiseMax(opts.clamp_min).cwiseMin(opts.clamp_max);
-}
-
 VectorF ParseClosurePose(const std::string &spec, const BscNames &names) {
   VectorF pose = VectorF::Zero(names.Dim());
   std::vector<std::string> items;

@@ -81,7 +81,7 @@ void ApplyClosureGate(const VectorF &gain, const VectorF &pose, int32 tolerance,
 
 /// PostprocessBsc() with both gates, either of which may be null: the
 /// closure gate (towards `pose`) then the rest gate go in after the scaling
-/// and before the clamping.
+/// and before the clamping (so a clamped peak still falls smoothly).
 void PostprocessBscGated(const BscPostprocessOptions &opts,
                          const VectorD &scales, const VectorF *rest_gain,
                          const VectorF *closure_gain, const VectorF &pose,
@@ -92,11 +92,6 @@ void PostprocessBscGated(const BscPostprocessOptions &opts,
 /// take its last value.  Throws otherwise.
 void ApplyRestGate(const VectorF &gain, int32 tolerance, MatrixF *bsc);
 
-/// PostprocessBsc() with the rest gate: the gain goes in after the scaling
-/// and before the clamping (so a clamped peak still falls smoothly).
-void PostprocessBscAtRest(const BscPostprocessOptions &opts,
-                          const VectorD &scales, const VectorF &gain,
-                          int32 tolerance, const MatrixF &in, MatrixF *out);
 
 }  // namespace lipkit
 
