@@ -92,21 +92,22 @@ awk -v d="$dur" 'BEGIN { exit !(d > 0.1) }' || err "$audio is empty or shorter t
 
 echo "animate.sh: $audio ($dur s) -> $out/$utt.*; rest gate: $rest_gate$([ "$rest_gate" = am ] && $closure_gate && echo ", closure gate: am"); logs in $out/log" >&2
 echo "$utt $wav" > "$out/wav.scp"
-compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:- 2> "$out/log/compute-lmfb.log" |
-  nnet-forward "$dir/final.nnet" ark:- ark:"$out/$utt.raw.ark" 2> "$out/log/nnet-forward.log" ||
-  err "feature extraction or the network failed (see $out/log/compute-lmfb.log, nnet-forward.log)"
+# The filterbanks once, for the regressor and the AM's gates.
+compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:"$out/log/fbank.ark" 2> "$out/log/compute-lmfb.log" ||
+  err "feature extraction failed (see $out/log/compute-lmfb.log)"
+nnet-forward "$dir/final.nnet" ark:"$out/log/fbank.ark" ark:"$out/$utt.raw.ark" 2> "$out/log/nnet-forward.log" ||
+  err "the network failed (see $out/log/nnet-forward.log)"
 # Voice activity at the BSC rate: Kaldi's energy VAD on 60 fps MFCCs (the
 # same framing as the filterbanks, so frame t is the same instant).
 compute-mfcc --frame-rate=60 --dither=0 scp:"$out/wav.scp" ark:- 2> "$out/log/compute-vad.log" |
   compute-vad ark:- ark:"$out/$utt.vad.ark" 2>> "$out/log/compute-vad.log" ||
   err "voice activity detection failed (see $out/log/compute-vad.log)"
 if $have_am_vad; then
-  compute-lmfb --config="$fbank_config" scp:"$out/wav.scp" ark:"$out/log/fbank.ark" 2> "$out/log/am-gates.log" &&
-    "$here/am_gates.sh" "$dir/vad" ark:"$out/log/fbank.ark" "$out/$utt" 2>> "$out/log/am-gates.log" ||
+  "$here/am_gates.sh" "$dir/vad" ark:"$out/log/fbank.ark" "$out/$utt" 2> "$out/log/am-gates.log" ||
     err "the acoustic model's gates failed (see $out/log/am-gates.log)"
   mv "$out/$utt.gates.log" "$out/log/" 2> /dev/null || true
-  rm -f "$out/log/fbank.ark"
 fi
+rm -f "$out/log/fbank.ark"
 gate=()
 case "$rest_gate" in
   am) gate=(--vad-rspecifier=ark:"$out/$utt.amvad.ark")
