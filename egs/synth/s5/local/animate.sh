@@ -85,7 +85,7 @@ mkdir -p "$out/log"
 names="$dir/target_names.txt"
 names51="$root/conf/bsc_names_51.txt"
 wav="$out/$utt.16k.wav"
-sox "$audio" -r 16000 -c 1 -b 16 -e signed-integer "$wav" 2> "$out/log/sox.log" ||
+sox -R "$audio" -r 16000 -c 1 -b 16 -e signed-integer "$wav" 2> "$out/log/sox.log" ||
   err "sox could not read $audio (see $out/log/sox.log)"
 dur="$(soxi -D "$wav")"
 awk -v d="$dur" 'BEGIN { exit !(d > 0.1) }' || err "$audio is empty or shorter than 0.1 s (${dur} s)"
