@@ -1,6 +1,7 @@
 // hmmbin/compute-vad-from-posteriors.cc
 //
 // Licensed under the Apache License, Version 2.0 (see COPYING).
+#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -50,16 +51,12 @@ int main(int argc, char *argv[]) {
       return 1;
     }
     opts.Validate();
-    std::vector<std::string> fields;
-    SplitStringToVector(silence_phones_str, ":", true, &fields);
     std::vector<int32> silence_phones;
-    for (const std::string &f : fields) {
-      int32 p = 0;
-      if (!ConvertStringToInteger(f, &p) || p <= 0)
-        LK_ERR << "--silence-phones expects colon-separated phone ids such "
-               << "as 1:2:3, got '" << silence_phones_str << "'";
-      silence_phones.push_back(p);
-    }
+    if (!SplitStringToIntegers(silence_phones_str, ":", true, &silence_phones) ||
+        std::any_of(silence_phones.begin(), silence_phones.end(),
+                    [](int32 p) { return p <= 0; }))
+      LK_ERR << "--silence-phones expects colon-separated phone ids such "
+             << "as 1:2:3, got '" << silence_phones_str << "'";
     if (silence_phones.empty())
       LK_ERR << "give --silence-phones (e.g. $(cat data/lang/phones/silence.csl))";
     TransitionModel trans_model;

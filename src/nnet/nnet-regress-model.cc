@@ -136,17 +136,14 @@ void RandomizeParams(uint32 seed, Nnet<BaseFloat> *nnet) {
 }
 
 std::vector<int32> ParseContextOffsets(const std::string &context) {
-  std::vector<std::string> fields;
-  SplitStringToVector(context, ",", false, &fields);
   std::vector<int32> offsets;
-  for (const std::string &f : fields) {
-    int32 o = 0;
-    if (!ConvertStringToInteger(f, &o) || o < -100 || o > 100 ||
-        (!offsets.empty() && o <= offsets.back()))
-      LK_ERR << "--context expects increasing comma-separated frame offsets "
-             << "within +-100, such as -8,-4,0,4,8; got '" << context << "'";
-    offsets.push_back(o);
-  }
+  bool ok = SplitStringToIntegers(context, ",", false, &offsets);
+  for (size_t k = 0; ok && k < offsets.size(); k++)
+    ok = offsets[k] >= -100 && offsets[k] <= 100 &&
+         (k == 0 || offsets[k] > offsets[k - 1]);
+  if (!ok)
+    LK_ERR << "--context expects increasing comma-separated frame offsets "
+           << "within +-100, such as -8,-4,0,4,8; got '" << context << "'";
   if (offsets.empty())
     LK_ERR << "--context is empty; give 0 for the current frame only";
   return offsets;

@@ -89,4 +89,19 @@ TEST(TextUtils, ContentLinesDropCommentsAndBlankLines) {
   EXPECT_TRUE(ContentLines("# only\n\n").empty());
 }
 
+TEST(TextUtils, SplitStringToIntegers) {
+  std::vector<int32> v;
+  EXPECT_TRUE(SplitStringToIntegers("1:2:30", ":", true, &v));
+  EXPECT_EQ(v, std::vector<int32>({1, 2, 30}));
+  EXPECT_TRUE(SplitStringToIntegers("-8,0,8", ",", false, &v));
+  EXPECT_EQ(v, std::vector<int32>({-8, 0, 8}));
+  EXPECT_FALSE(SplitStringToIntegers("1,,2", ",", false, &v));  // an empty field
+  EXPECT_TRUE(v.empty());
+  EXPECT_TRUE(SplitStringToIntegers("1::2", ":", true, &v));
+  EXPECT_EQ(v, std::vector<int32>({1, 2}));
+  EXPECT_FALSE(SplitStringToIntegers("1:a", ":", true, &v));
+  EXPECT_TRUE(SplitStringToIntegers("", ":", true, &v));
+  EXPECT_TRUE(v.empty());
+}
+
 }  // namespace lipkit

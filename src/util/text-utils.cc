@@ -171,4 +171,20 @@ std::vector<ContentLine> ContentLines(const std::string &text) {
   return out;
 }
 
+bool SplitStringToIntegers(const std::string &full, const char *delim,
+                           bool omit_empty, std::vector<int32> *out) {
+  std::vector<std::string> fields;
+  SplitStringToVector(full, delim, omit_empty, &fields);
+  out->clear();
+  for (const std::string &f : fields) {
+    int32 v = 0;
+    if (!ConvertStringToInteger(f, &v)) {
+      out->clear();
+      return false;
+    }
+    out->push_back(v);
+  }
+  return true;
+}
+
 }  // namespace lipkit

@@ -24,6 +24,12 @@ void SplitStringToVector(const std::string &full, const char *delim,
 template <class Int>
 bool ConvertStringToInteger(const std::string &str, Int *out);
 
+/// Kaldi's SplitStringToIntegers: splits on `delim` and parses every field
+/// as an Int32 (omit_empty: empty fields are dropped).  Returns false, with
+/// *out cleared, if a field is not an integer.
+bool SplitStringToIntegers(const std::string &full, const char *delim,
+                           bool omit_empty, std::vector<int32> *out);
+
 /// Parses a whole string as a real number (also "inf", "-inf", "nan").
 template <class Real>
 bool ConvertStringToReal(const std::string &str, Real *out);
