@@ -128,9 +128,14 @@ for r in "$@"; do
   if $rest_gate && [ -s "$r/vad/closure_pose.txt" ]; then
     # The AM's own decisions: the face at rest where it hears silence, the
     # lips closed where it hears p, b, m.
-    "$here/am_gates.sh" "$r/vad" scp:"$data/feats.scp" "$d/am" 2> "$d/log.am_gates" ||
-      err "the AM's gates failed (see $d/log.am_gates)"
-    gates="--vad-rspecifier=ark:$d/am.amvad.ark --closure-rspecifier=ark:$d/am.bilabial.ark --closure-pose=$(cat "$r/vad/closure_pose.txt")"
+    # Once per acoustic model: the regressors of a run carry the same one.
+    key="$(cat "$r"/vad/{am.nnet,final.mdl,silence.csl,bilabial.csl,silence.conf,bilabial.conf} "$data/feats.scp" | md5sum | cut -c1-12)"
+    g="$out/am_gates_$key"
+    if [ ! -s "$g.bilabial.ark" ]; then
+      "$here/am_gates.sh" "$r/vad" scp:"$data/feats.scp" "$g" 2> "$d/log.am_gates" ||
+        err "the AM's gates failed (see $d/log.am_gates)"
+    fi
+    gates="--vad-rspecifier=ark:$g.amvad.ark --closure-rspecifier=ark:$g.bilabial.ark --closure-pose=$(cat "$r/vad/closure_pose.txt")"
   fi
   $rest_gate && variants+=("pp+gate $pp $gates")
   for v in "${variants[@]}"; do
