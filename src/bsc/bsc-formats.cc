@@ -322,39 +322,53 @@ void LiveLinkTakeToBsc(const LiveLinkTake &take, const BscNames &names,
   ResampleLinear(take.times, picked, frame_rate, bsc);
 }
 
+LiveLinkCsvStream::LiveLinkCsvStream(const BscNames &names, double frame_rate,
+                                     double timecode_rate, double start_seconds)
+    : frame_rate_(frame_rate),
+      timecode_rate_(timecode_rate),
+      start_seconds_(start_seconds) {
+  const std::vector<std::string> &cols = LiveLinkFaceColumns();
+  src_.assign(cols.size(), -1);
+  std::vector<bool> used(names.Dim(), false);
+  for (int32 k = 0; k < kLiveLinkNumBlendshapes; ++k) {
+    src_[k] = names.IndexIgnoreCase(cols[k]);
+    if (src_[k] >= 0) used[src_[k]] = true;
+  }
+  for (int32 j = 0; j < names.Dim(); ++j)
+    if (!used[j])
+      LK_ERR << "blendshape '" << names.Name(j) << "' of " << names.Source()
+             << " is not a Live Link Face blendshape and would be lost";
+}
+
+void LiveLinkCsvStream::Header(std::ostream &os) const {
+  os << "Timecode,BlendShapeCount";
+  for (const std::string &c : LiveLinkFaceColumns()) os << ',' << c;
+  os << '\n';
+}
+
+void LiveLinkCsvStream::Row(int64 t, const float *values,
+                            std::ostream &os) const {
+  os << FormatLiveLinkTimecode(start_seconds_ + t / frame_rate_, timecode_rate_)
+     << ',' << src_.size();
+  for (size_t k = 0; k < src_.size(); ++k) {
+    os << ',';
+    if (src_[k] >= 0)
+      os << FloatToShortestString(values[src_[k]]);
+    else
+      os << '0';
+  }
+  os << '\n';
+}
+
 void WriteLiveLinkCsv(const MatrixF &bsc, const BscNames &names,
                       double frame_rate, double timecode_rate,
                       double start_seconds, std::ostream &os) {
   if (bsc.cols() != names.Dim())
     LK_ERR << "BSC matrix has " << bsc.cols() << " columns but "
            << names.Source() << " has " << names.Dim() << " names";
-  const std::vector<std::string> &cols = LiveLinkFaceColumns();
-  std::vector<int32> src(cols.size(), -1);
-  std::vector<bool> used(names.Dim(), false);
-  for (int32 k = 0; k < kLiveLinkNumBlendshapes; ++k) {
-    src[k] = names.IndexIgnoreCase(cols[k]);
-    if (src[k] >= 0) used[src[k]] = true;
-  }
-  for (int32 j = 0; j < names.Dim(); ++j)
-    if (!used[j])
-      LK_ERR << "blendshape '" << names.Name(j) << "' of " << names.Source()
-             << " is not a Live Link Face blendshape and would be lost";
-  os << "Timecode,BlendShapeCount";
-  for (const std::string &c : cols) os << ',' << c;
-  os << '\n';
-  const std::string count = std::to_string(cols.size());
-  for (int64 t = 0; t < bsc.rows(); ++t) {
-    os << FormatLiveLinkTimecode(start_seconds + t / frame_rate, timecode_rate)
-       << ',' << count;
-    for (size_t k = 0; k < cols.size(); ++k) {
-      os << ',';
-      if (src[k] >= 0)
-        os << FloatToShortestString(bsc(t, src[k]));
-      else
-        os << '0';
-    }
-    os << '\n';
-  }
+  LiveLinkCsvStream stream(names, frame_rate, timecode_rate, start_seconds);
+  stream.Header(os);
+  for (int64 t = 0; t < bsc.rows(); ++t) stream.Row(t, bsc.row(t).data(), os);
 }
 
 void WriteBscCsv(const MatrixF &bsc, const BscNames &names, double frame_rate,

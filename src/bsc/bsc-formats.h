@@ -94,6 +94,22 @@ void WriteLiveLinkCsv(const MatrixF &bsc, const BscNames &names,
                       double frame_rate, double timecode_rate,
                       double start_seconds, std::ostream &os);
 
+/// The same file written a frame at a time (live output): Header() once,
+/// then Row() for frames 0, 1, ... as they come.
+class LiveLinkCsvStream {
+ public:
+  /// Throws as WriteLiveLinkCsv() does for names that would be lost.
+  LiveLinkCsvStream(const BscNames &names, double frame_rate,
+                    double timecode_rate, double start_seconds);
+  void Header(std::ostream &os) const;
+  /// Frame t: names.Dim() values.
+  void Row(int64 t, const float *values, std::ostream &os) const;
+
+ private:
+  std::vector<int32> src_;  // per Live Link column: the names index or -1
+  double frame_rate_, timecode_rate_, start_seconds_;
+};
+
 /// Plain CSV: a header "frame,time,<names>", then one line per frame with
 /// the frame index, its time in seconds and the values.
 void WriteBscCsv(const MatrixF &bsc, const BscNames &names, double frame_rate,
