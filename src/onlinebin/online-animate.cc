@@ -104,10 +104,11 @@ int main(int argc, char *argv[]) {
         "(a Kaldi archive of the whole utterance, written at the end).\n"
         "\n"
         "Usage: online-animate [options] <regressor-dir> <audio> <output>\n"
-        "e.g.: arecord -q -f S16_LE -r 16000 -c 1 | online-animate "
-        "exp/regress_am - -\n"
-        "      online-animate --output-format=jsonl tests/data/online/regressor "
-        "tests/data/online/hello.wav -\n";
+        "e.g.: online-animate --output-format=jsonl online/regressor "
+        "wav/espeak_01.wav -\n"
+        "live, from the microphone (egs/synth/s5's regressor):\n"
+        "      arecord -q -f S16_LE -r 16000 -c 1 | online-animate "
+        "exp/regress_am - -\n";
     ParseOptions po(usage);
     OnlineLipSyncOptions opts;
     opts.Register(&po);
