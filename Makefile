@@ -1,7 +1,8 @@
 # lipkit top-level Makefile.
 #
 #   make deps     install the Debian packages lipkit needs (utils/install_deps.sh)
-#   make -j2      build every library into build/ and every program into bin/
+#   make -j2      build every library into build/, every program into bin/
+#                 and the C interface into lib/liblipkit.so
 #   make test     build and run all unit tests and golden tests
 #   make bench    run the benchmarks under tests/bench/
 #   make demo     deps, build, the face model, then egs/synth/s5/run.sh (quick:
@@ -34,7 +35,7 @@ bench: all
 	@bash tests/bench/run_bench.sh
 
 # The programs only (no unit tests), on every core.
-programs: $(ALL_LIBS) $(ALL_BINS)
+programs: $(ALL_LIBS) $(ALL_BINS) $(SHARED_LIB)
 
 demo: deps
 	$(MAKE) -j$$(nproc) programs
@@ -42,4 +43,4 @@ demo: deps
 	cd egs/synth/s5 && ./run.sh --size $(or $(SIZE),quick)
 
 clean:
-	rm -rf build bin
+	rm -rf build bin lib

@@ -16,9 +16,12 @@ CXX ?= g++
 # their own kernels at run time, so the large products still use AVX-512.
 # -ffp-contract=off: no fused multiply-add contraction, so arithmetic written
 # to follow Kaldi's rounds as Kaldi's does (Kaldi is built without FMA).
-OPT ?= -O2 -march=native -mno-avx512f -ffp-contract=off
+# -fPIC -fno-semantic-interposition: every object can also go into
+# lib/liblipkit.so (the C interface), and calls within the library are
+# still inlined as in a plain executable.
+OPT ?= -O2 -march=native -mno-avx512f -ffp-contract=off -fPIC -fno-semantic-interposition
 CXXFLAGS ?=
-CPPFLAGS += -Isrc -isystem /usr/include/eigen3 -DEIGEN_NO_DEBUG
+CPPFLAGS += -Isrc -Iinclude -isystem /usr/include/eigen3 -DEIGEN_NO_DEBUG
 LIPKIT_CXXFLAGS := -std=c++17 $(OPT) -Wall -Wextra -MMD -MP -pthread $(CXXFLAGS)
 LDLIBS_COMMON := -pthread
 GTEST_LIBS := -lgtest -lgtest_main -pthread
@@ -85,6 +88,15 @@ endef
 $(foreach d,$(LIB_DIRS),$(eval $(call lib_template,$(d))))
 $(foreach d,$(BIN_DIRS),$(eval $(call bin_template,$(d))))
 
-all: $(ALL_LIBS) $(ALL_BINS) $(ALL_TESTS)
+# The C interface (include/lipkit/lipkit.h) as a shared library: the capi
+# library and its closure, exporting only the lipkit_* functions.
+SHARED_LIB := lib/liblipkit.so
+$(SHARED_LIB): $(call lib_files,$(capi_CLOSURE)) src/capi/lipkit.map
+	@mkdir -p lib
+	$(CXX) -shared $(LIPKIT_CXXFLAGS) -o $@ -Wl,--version-script=src/capi/lipkit.map \
+	  -Wl,--no-undefined -Wl,--whole-archive build/lib/libcapi.a -Wl,--no-whole-archive \
+	  $(call link_libs,$(capi_CLOSURE)) $(LDLIBS_COMMON)
+
+all: $(ALL_LIBS) $(ALL_BINS) $(SHARED_LIB) $(ALL_TESTS)
 
 -include $(shell find build/obj -name '*.d' 2>/dev/null)

@@ -28,6 +28,8 @@ lmfb_opts="--num-mel-bins=40 --window-type=hamming --dither=0"
 # Network: the paper's by default (conv 128 x 21x8, 5 x 1024 SELU, 512 bottleneck).
 proto=             # a prototype file; empty: written from the options below
 splice=10          # frames of context on each side
+left_context=      # frames before the current one (empty: --splice)
+right_context=     # frames after it (empty: --splice): live lip sync's look-ahead
 conv_filters=128   # filters of the time-frequency convolution (0: none)
 conv_patch_bins=8  # mel bins a filter spans
 num_hidden=5       # fully connected SELU layers
@@ -72,6 +74,7 @@ if [ $# -ne 4 ]; then
   echo "  --feat-type <lmfb|raw>     # features computed here, or <data-dir>/feats.scp"
   echo "  --proto <file>             # network prototype (default: the options below)"
   echo "  --hidden-dim <n> --num-hidden <n> --bottleneck-dim <n> --conv-filters <n>"
+  echo "  --left-context <n> --right-context <n>  # input window (default: --splice $splice each side)"
   echo "  --cv-spk-percent <p>       # held-out speakers (default $cv_spk_percent%)"
   echo "  --cv-utt-percent <p>       # held-out utterances instead of speakers"
   echo "  --learn-rate <r> --momentum <m> --max-iters <n> --min-iters <n>"
@@ -182,7 +185,8 @@ if [ "$stage" -le 2 ]; then
   if [ -n "$proto" ]; then
     cp "$proto" "$dir/nnet.proto"
   else
-    utils/make_am_proto.sh --feat-dim "$feat_dim" --splice "$splice" --conv-filters "$conv_filters" \
+    utils/make_am_proto.sh --feat-dim "$feat_dim" --splice "$splice" --left-context "${left_context:-$splice}" \
+      --right-context "${right_context:-$splice}" --conv-filters "$conv_filters" \
       --conv-patch-bins "$conv_patch_bins" --num-hidden "$num_hidden" --hidden-dim "$hidden_dim" \
       --bottleneck-dim "$bottleneck_dim" "$num_pdfs" > "$dir/nnet.proto"
   fi

@@ -57,6 +57,7 @@ augment=true
 pad_silence=true
 closure_weight=6
 context=-12,-8,-4,0,4,8,12
+am_context=
 regressors="am rand am_ft am_ctx am_ctx_w"
 seed=1
 usage="Usage: ./run.sh [options]   (from egs/synth/s5, after make at the top)
@@ -81,6 +82,10 @@ Options:
   --closure-weight W        the am_ctx_w regressor's weight on the frames of p, b, m
                             (local/closure_weights.sh --phones; default $closure_weight,
                             chosen on the dev subjects)
+  --am-context L,R          the AM's input window: L frames before and R after
+                            the current one (default 10,10: the paper's 21 frames).
+                            R sets live lip sync's look-ahead (online-animate): 15,5
+                            is also 21 frames, with 5 / 60 s = 83 ms of it
   --context OFFSETS         frames of the bottleneck the am_ctx heads see
                             (nnet-regress --context; default $context)
   --regressors LIST         stage 7 trains these of 'am rand am_ft am_ctx am_ctx_w'
@@ -198,6 +203,10 @@ if $augment; then
   ali="${ali}_aug"
 fi
 
+if [ -n "$am_context" ]; then
+  [[ "$am_context" =~ ^[0-9]+,[0-9]+$ ]] || err "--am-context must be L,R (two frame counts), got '$am_context'"
+  nn_opts="$nn_opts --left-context ${am_context%,*} --right-context ${am_context#*,}"
+fi
 if run_stage 3; then
   step 3 "DNN acoustic model, cross-entropy at 60 fps on the alignments of $ali ($nn_data)" exp/dnn/log
   # shellcheck disable=SC2086
