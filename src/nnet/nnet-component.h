@@ -235,6 +235,11 @@ class TimeFreqConvolution : public UpdatableComponent<Real> {
                 Mat *in_diff) const override;
   std::string Info() const override;
   int32 NumPositions() const { return num_positions_; }
+  int32 NumFrames() const { return num_frames_; }
+  int32 NumBins() const { return num_bins_; }
+  int32 PatchBins() const { return patch_bins_; }
+  int32 PatchStep() const { return patch_step_; }
+  int32 NumFilters() const { return num_filters_; }
 
  protected:
   void AccumulateGradient(const Mat &in, const Mat &out_diff,

@@ -5,9 +5,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 #include <iostream>
+#include <memory>
 
 #include "base/log.h"
 #include "base/timer.h"
+#include "nnet/nnet-int8.h"
 #include "nnet/nnet-math.h"
 #include "matrix/table-types.h"
 #include "nnet/nnet-nnet.h"
@@ -43,6 +45,11 @@ int main(int argc, char *argv[]) {
                 "Priors below this give a log-likelihood of -1e10");
     po.Register("num-components", &num_components,
                 "Use only the first N components (-1: all)");
+    bool int8 = false;
+    po.Register("int8", &int8,
+                "int8 weights (per output channel) and activations (per "
+                "frame) in the affine, linear and convolution layers "
+                "(AVX-512 VNNI where the CPU has it): faster, not exact");
     po.Register("num-threads", &num_threads,
                 "Threads for the network's arithmetic (OpenBLAS itself runs single-threaded)");
     po.Read(argc, argv);
@@ -77,6 +84,13 @@ int main(int argc, char *argv[]) {
         LK_ERR << "Prior " << prior_file << " has dim " << prior->Dim()
                << ", the network outputs " << nnet.OutputDim();
     }
+    std::unique_ptr<Int8Nnet> int8_nnet;
+    if (int8) {
+      if (num_threads != 1) LK_ERR << "--int8 runs on one thread (--num-threads=1)";
+      int8_nnet.reset(new Int8Nnet(&nnet));
+      LK_LOG << "int8: " << int8_nnet->NumQuantized() << " layers quantised, "
+             << (Int8UsesVnni() ? "AVX-512 VNNI" : "portable") << " kernel";
+    }
     SequentialBaseFloatMatrixReader reader(po.GetArg(2));
     BaseFloatMatrixWriter writer(po.GetArg(3));
     int64 num_done = 0, num_err = 0, frames = 0;
@@ -97,7 +111,10 @@ int main(int argc, char *argv[]) {
         continue;
       }
       Timer timer;
-      nnet.Feedforward(feats, &out);
+      if (int8_nnet)
+        int8_nnet->Feedforward(feats, &out, 0, -1);
+      else
+        nnet.Feedforward(feats, &out);
       compute_sec += timer.Elapsed();
       if (prior) {
         if (!log_output) out = out.array().max(1e-20f).log().matrix();

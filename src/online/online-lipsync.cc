@@ -23,6 +23,10 @@ void OnlineLipSyncOptions::Register(OptionsItf *opts) {
   opts->Register("causal-bias", &causal_bias,
                  "Bias windows that end at the frame (bsc-postprocess "
                  "--bias-centered=false), so the bias adds no delay");
+  opts->Register("int8", &int8,
+                 "Run the network in int8 (weights per output channel, "
+                 "activations per frame; AVX-512 VNNI where the CPU has it): "
+                 "faster, BSCs within about 0.005 of the float network's");
 }
 
 namespace {
@@ -44,6 +48,7 @@ LipSyncModel::LipSyncModel(const std::string &dir,
              << " is missing (nnet-regress's output: final.nnet, fbank.conf, "
                 "target_names.txt)";
   nnet_.Read(nnet_file);
+  if (opts.int8) int8_.reset(new Int8Nnet(&nnet_));
   {
     ParseOptions po("");
     fbank_opts_.Register(&po);
@@ -83,7 +88,9 @@ double LipSyncModel::FrameRate() const {
 }
 
 OnlineLipSync::OnlineLipSync(const LipSyncModel *model)
-    : model_(model), fbank_(model->GetFbankOptions()), nnet_(&model->GetNnet()) {
+    : model_(model),
+      fbank_(model->GetFbankOptions()),
+      nnet_(&model->GetNnet(), model->GetInt8Nnet()) {
   if (model->Postprocess())
     pp_.reset(new OnlineBscPostprocessor(model->GetPostprocessOptions(),
                                          model->Scales()));

@@ -47,6 +47,8 @@ struct OnlineLipSyncOptions {
   /// Trailing bias windows (bsc-postprocess --bias-centered=false) whatever
   /// the config says, so the bias adds no delay.
   bool causal_bias = true;
+  /// Run the network with int8 weights and activations (nnet-int8.h).
+  bool int8 = false;
   void Register(OptionsItf *opts);
 };
 
@@ -58,6 +60,8 @@ class LipSyncModel {
   /// post-processing options; errors name the file.
   LipSyncModel(const std::string &dir, const OnlineLipSyncOptions &opts);
   const Nnet<BaseFloat> &GetNnet() const { return nnet_; }
+  /// The int8 form of the network, or null (OnlineLipSyncOptions::int8).
+  const Int8Nnet *GetInt8Nnet() const { return int8_.get(); }
   const FbankOptions &GetFbankOptions() const { return fbank_opts_; }
   const BscPostprocessOptions &GetPostprocessOptions() const { return pp_opts_; }
   const BscNames &Names() const { return names_; }
@@ -70,6 +74,7 @@ class LipSyncModel {
 
  private:
   Nnet<BaseFloat> nnet_;
+  std::unique_ptr<Int8Nnet> int8_;
   FbankOptions fbank_opts_;
   BscPostprocessOptions pp_opts_;
   BscNames names_;

@@ -9,7 +9,9 @@
 
 namespace lipkit {
 
-OnlineNnetForward::OnlineNnetForward(const Nnet<BaseFloat> *nnet) : nnet_(nnet) {
+OnlineNnetForward::OnlineNnetForward(const Nnet<BaseFloat> *nnet,
+                                     const Int8Nnet *int8)
+    : nnet_(nnet), int8_(int8) {
   LK_ASSERT(nnet != nullptr);
   if (nnet->NumComponents() == 0) LK_ERR << "The network has no components";
   int32 begin = 0;
@@ -61,7 +63,10 @@ void OnlineNnetForward::RunFrom(int32 k, const MatrixF &in, bool finished,
   MatrixF seg_out;
   const MatrixF *cur = &in;
   if (in.rows() > 0 && seg_end_[k] > seg_begin_[k]) {
-    nnet_->Feedforward(in, &seg_out, seg_begin_[k], seg_end_[k]);
+    if (int8_ != nullptr)
+      int8_->Feedforward(in, &seg_out, seg_begin_[k], seg_end_[k]);
+    else
+      nnet_->Feedforward(in, &seg_out, seg_begin_[k], seg_end_[k]);
     cur = &seg_out;
   }
   if (k == static_cast<int32>(splices_.size())) {

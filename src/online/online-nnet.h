@@ -19,14 +19,17 @@
 
 #include "base/types.h"
 #include "matrix/matrix-common.h"
+#include "nnet/nnet-int8.h"
 #include "nnet/nnet-nnet.h"
 
 namespace lipkit {
 
 class OnlineNnetForward {
  public:
-  /// The network is not owned and must outlive this object.
-  explicit OnlineNnetForward(const Nnet<BaseFloat> *nnet);
+  /// The network is not owned and must outlive this object.  With `int8`
+  /// (its int8 form, also not owned) the segments run through it.
+  explicit OnlineNnetForward(const Nnet<BaseFloat> *nnet,
+                             const Int8Nnet *int8 = nullptr);
   int32 InputDim() const { return nnet_->InputDim(); }
   int32 OutputDim() const { return nnet_->OutputDim(); }
   /// Frames of input needed after a frame before its output can be made.
@@ -55,6 +58,7 @@ class OnlineNnetForward {
   void EmitSplice(SpliceState *s, bool finished, MatrixF *rows);
 
   const Nnet<BaseFloat> *nnet_;
+  const Int8Nnet *int8_;
   // Segment k: components [seg_begin_[k], seg_end_[k]); splice k sits at
   // component seg_end_[k] (for k < num splices).
   std::vector<int32> seg_begin_, seg_end_;
