@@ -36,6 +36,11 @@ class Int8Affine {
   int32 OutputDim() const { return out_; }
   /// x: rows x InputDim(); y: rows x OutputDim().
   void Forward(const float *x, int64 rows, float *y) const;
+  /// Rows already quantised (uint8, offset 128, PaddedInputDim() bytes
+  /// each, the padding 128) with their scales.
+  void ForwardQuantized(const uint8_t *q, const float *row_scales, int64 rows,
+                        float *y) const;
+  int32 PaddedInputDim() const { return k4_ * 4; }
 
  private:
   int32 in_, out_, k4_, nblocks_;  // k4_: inputs / 4 rounded up; blocks of 16 outputs
@@ -43,10 +48,26 @@ class Int8Affine {
   std::vector<float> scale_;        // per output
   std::vector<int32_t> offset_;     // 128 * sum_k w_q[o][k], per output
   std::vector<float> bias_;
-  mutable std::vector<uint8_t> q_;  // quantised rows (scratch)
-  mutable std::vector<float> row_scale_;
-  mutable std::vector<int32_t> acc_;
+  // Scratch, grown as needed and never zero-filled (every byte is written).
+  mutable std::unique_ptr<uint8_t[]> q_;
+  mutable std::unique_ptr<float[]> row_scale_;
+  mutable std::unique_ptr<int32_t[]> acc_;
+  mutable size_t q_cap_ = 0, scale_cap_ = 0, acc_cap_ = 0;
 };
+
+/// Grows *buf to at least n elements (contents not kept, not zeroed).
+template <typename T>
+T *GrowBuffer(std::unique_ptr<T[]> *buf, size_t *cap, size_t n) {
+  if (n > *cap) {
+    buf->reset(new T[n]);
+    *cap = n;
+  }
+  return buf->get();
+}
+
+/// Quantises one row of n floats to uint8 (offset 128, padded to `padded`
+/// bytes with 128); returns its scale.  Throws on a non-finite value.
+float QuantizeRow(const float *x, int32 n, int32 padded, uint8_t *q);
 
 /// True if this CPU runs the AVX-512 VNNI kernel (else the portable one).
 bool Int8UsesVnni();
@@ -64,13 +85,19 @@ class Int8Nnet {
   int32 NumQuantized() const;
 
  private:
+  // Components [begin, end) on these rows, one after the other.
+  void RunComponents(const MatrixF &in, MatrixF *out, int32 begin, int32 end) const;
   struct ConvGeometry {
     int32 frames = 0, bins = 0, patch_bins = 0, step = 1, filters = 0, positions = 0;
   };
   const Nnet<BaseFloat> *nnet_;
   std::vector<std::unique_ptr<Int8Affine>> affine_;  // per component, or null
   std::vector<ConvGeometry> conv_;                  // per component (filters > 0: a convolution)
-  mutable MatrixF scratch_[2], patches_;
+  mutable std::vector<MatrixF> outputs_;  // per component
+  mutable std::unique_ptr<uint8_t[]> frame_q_, patch_q_;
+  mutable std::unique_ptr<float[]> frame_scale_, patch_scale_;
+  mutable size_t frame_q_cap_ = 0, patch_q_cap_ = 0, frame_scale_cap_ = 0,
+                 patch_scale_cap_ = 0;
 };
 
 }  // namespace lipkit

@@ -34,10 +34,11 @@ for size in paper quick; do
   cp "$root/tests/data/online/regressor/fbank.conf" "$dir/"
   cp "$root/conf/bsc_names_speech32.txt" "$dir/target_names.txt"
   printf -- '--median-window=5\n--bias-window=0\n' > "$dir/postprocess.conf"
+  for prec in float int8; do
   p50=() p99=() rtf=() mem=() off=()
   for r in $(seq "$runs"); do
     /usr/bin/time -f '%M' -o "$work/mem" "$bin/online-animate" --chunk-ms=10 --output-format=jsonl \
-      "$dir" "$wav" /dev/null 2> "$work/log"
+      --int8=$([ $prec = int8 ] && echo true || echo false) "$dir" "$wav" /dev/null 2> "$work/log"
     line=$(grep 'Wrote' "$work/log")
     p50+=("$(echo "$line" | sed -n 's/.*p50 \([0-9.e-]*\) ms.*/\1/p')")
     p99+=("$(echo "$line" | sed -n 's/.*p99 \([0-9.e-]*\) ms.*/\1/p')")
@@ -46,13 +47,14 @@ for size in paper quick; do
     echo "u $wav" > "$work/wav.scp"
     s=$(date +%s.%N)
     "$bin/compute-lmfb" --config="$dir/fbank.conf" scp:"$work/wav.scp" ark:- 2> /dev/null |
-      "$bin/nnet-forward" "$dir/final.nnet" ark:- ark:- 2> /dev/null |
+      "$bin/nnet-forward" --int8=$([ $prec = int8 ] && echo true || echo false) "$dir/final.nnet" ark:- ark:- 2> /dev/null |
       "$bin/bsc-postprocess" --config="$dir/postprocess.conf" --names="$dir/target_names.txt" ark:- ark:/dev/null 2> /dev/null
     e=$(date +%s.%N)
     off+=("$(awk -v s="$s" -v e="$e" -v d="$dur" 'BEGIN{printf "%.1f", d/(e-s)}')")
   done
   look=$(sed -n 's/.*look-ahead \([0-9.]*\) ms.*/\1/p' "$work/log")
-  echo "online-bench $size-size regressor ($("$bin/nnet-info" "$dir/final.nnet" 2>/dev/null | awk '/num-params/{print $2}') parameters), ${dur} s at 16 kHz in 10 ms pieces, 1 thread, median of $runs runs:"
+  echo "online-bench $size-size regressor, $prec ($("$bin/nnet-info" "$dir/final.nnet" 2>/dev/null | awk '/num-params/{print $2}') parameters), ${dur} s at 16 kHz in 10 ms pieces, 1 thread, median of $runs runs:"
   echo "  online: per 10 ms piece p50 $(printf '%s\n' "${p50[@]}" | median) ms, p99 $(printf '%s\n' "${p99[@]}" | median) ms; $(printf '%s\n' "${rtf[@]}" | median)x real time; peak memory $(( $(printf '%s\n' "${mem[@]}" | median) / 1024 )) MB; look-ahead $look ms"
   echo "  offline pipe (compute-lmfb | nnet-forward | bsc-postprocess, whole process): $(printf '%s\n' "${off[@]}" | median)x real time"
+  done
 done
