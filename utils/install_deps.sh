@@ -31,21 +31,30 @@ else
   echo "install_deps.sh: done"
 fi
 
-# The Khronos glTF validator (npm gltf-validator, the version pinned in
-# package-lock.json) that the glTF export tests run.  Reinstalled only when
-# the installed version differs from the lock, so a machine that has it
-# needs no network; npm ci takes the package from npm's cache when it can.
-gv="$here/../tools/gltf-validator"
-if ! command -v npm > /dev/null; then
-  echo "install_deps.sh: npm not found: skipping tools/gltf-validator (install the" \
-    "Debian packages nodejs and npm; the glTF tests fail without it)" >&2
-else
-  want=$(sed -n '/"node_modules\/gltf-validator"/,/}/s/.*"version": *"\([^"]*\)".*/\1/p' "$gv/package-lock.json")
-  have=$(sed -n 's/.*"version": *"\([^"]*\)".*/\1/p' "$gv/node_modules/gltf-validator/package.json" 2>/dev/null || true)
+# The npm tools under tools/, each at the versions its committed
+# package-lock.json pins: the Khronos glTF validator (gltf-validator) that
+# the glTF export tests run, three.js for the viewer page (tools/viewer), and
+# playwright-core, which drives Debian's chromium headless in the tests of
+# the viewer and the A/B test page (tools/browser).  A tool is reinstalled
+# only when its installed version differs from the lock, so a machine that
+# has it needs no network; npm ci takes packages from npm's cache when it can.
+npm_tool() {
+  local dir="$here/../tools/$1" pkg="$2" want have
+  want=$(sed -n '/"node_modules\/'"$pkg"'"/,/}/s/.*"version": *"\([^"]*\)".*/\1/p' "$dir/package-lock.json")
+  have=$(sed -n 's/.*"version": *"\([^"]*\)".*/\1/p' "$dir/node_modules/$pkg/package.json" 2>/dev/null || true)
   if [ -n "$want" ] && [ "$want" = "$have" ]; then
-    echo "install_deps.sh: gltf-validator $have already installed in tools/gltf-validator"
+    echo "install_deps.sh: $pkg $have already installed in tools/$1"
   else
-    echo "install_deps.sh: npm ci in tools/gltf-validator (gltf-validator $want)"
-    (cd "$gv" && npm ci --prefer-offline --no-audit --no-fund)
+    echo "install_deps.sh: npm ci in tools/$1 ($pkg $want)"
+    (cd "$dir" && npm ci --prefer-offline --no-audit --no-fund)
   fi
+}
+if ! command -v npm > /dev/null; then
+  echo "install_deps.sh: npm not found: skipping tools/gltf-validator, tools/viewer and" \
+    "tools/browser (install the Debian packages nodejs and npm; the glTF and browser" \
+    "tests fail without them)" >&2
+else
+  npm_tool gltf-validator gltf-validator
+  npm_tool viewer three
+  npm_tool browser playwright-core
 fi

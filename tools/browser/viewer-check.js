@@ -1,0 +1,113 @@
+#!/usr/bin/env node
+// tools/browser/viewer-check.js: opens tools/viewer in headless chromium on
+// a URL that names a .glb and its audio, seeks to two times, takes a
+// screenshot of the face's canvas at each (t1.png, t2.png, and t1 again as
+// t1-again.png) and prints what it found:
+//
+//   node tools/browser/viewer-check.js <page-url> <t1> <t2> <out-dir>
+//
+// Lines: problems N (console errors, page errors, failed requests), each
+// problem, output colour space, clip and audio durations, the audio time
+// after each seek, the morph weights of jawOpen at each, the share of the
+// canvas's pixels that differ between t1 and t2 and between t1 and t1 again,
+// and whether playing advances the audio clock and the mixer with it.
+// Exits 1 when the page reports a problem or cannot be driven.
+'use strict';
+const fs = require('fs');
+const path = require('path');
+const { launch, watchPage } = require('./browser');
+
+if (process.argv.length !== 6) {
+  console.error('Usage: node viewer-check.js <page-url> <t1> <t2> <out-dir>\n' +
+                'e.g.: node tools/browser/viewer-check.js "http://127.0.0.1:8000/?glb=u.glb&audio=u.wav" 0.5 1.2 /tmp/shots');
+  process.exit(2);
+}
+const [url, t1s, t2s, outDir] = process.argv.slice(2);
+const t1 = Number(t1s), t2 = Number(t2s);
+
+// Share of pixels (0..1) whose RGB differ by more than 8 in any channel,
+// decoded by the browser itself (no PNG library needed).
+async function pixelDiff(page, a, b) {
+  return page.evaluate(async ([a64, b64]) => {
+    const load = (s) => new Promise((res, rej) => {
+      const im = new Image(); im.onload = () => res(im); im.onerror = rej;
+      im.src = 'data:image/png;base64,' + s;
+    });
+    const [ia, ib] = await Promise.all([load(a64), load(b64)]);
+    const px = (im) => {
+      const c = document.createElement('canvas'); c.width = im.width; c.height = im.height;
+      const g = c.getContext('2d'); g.drawImage(im, 0, 0);
+      return g.getImageData(0, 0, im.width, im.height).data;
+    };
+    const pa = px(ia), pb = px(ib);
+    if (pa.length !== pb.length) return 1;
+    let n = 0;
+    for (let i = 0; i < pa.length; i += 4) {
+      if (Math.abs(pa[i] - pb[i]) > 8 || Math.abs(pa[i + 1] - pb[i + 1]) > 8 ||
+          Math.abs(pa[i + 2] - pb[i + 2]) > 8) n++;
+    }
+    return n / (pa.length / 4);
+  }, [a.toString('base64'), b.toString('base64')]);
+}
+
+(async () => {
+  fs.mkdirSync(outDir, { recursive: true });
+  const browser = await launch();
+  let rc = 0;
+  try {
+    const page = await browser.newPage({ viewport: { width: 800, height: 900 } });
+    const problems = watchPage(page);
+    await page.goto(url);
+    await page.waitForFunction(() => window.lipkitViewer !== undefined, null, { timeout: 10000 });
+    const info = await page.evaluate(() => window.lipkitViewer.ready);
+    const face = page.locator('#face');
+    const shot = async (t, name) => {
+      const got = await page.evaluate((x) => window.lipkitViewer.seek(x), t);
+      const jaw = await page.evaluate(() => {
+        const v = window.lipkitViewer.state;
+        return v.mesh.morphTargetInfluences[v.mesh.morphTargetDictionary.jawOpen];
+      });
+      const png = await face.screenshot();
+      fs.writeFileSync(path.join(outDir, name), png);
+      return { got, jaw, png };
+    };
+    const a = await shot(t1, 't1.png');
+    const b = await shot(t2, 't2.png');
+    const a2 = await shot(t1, 't1-again.png');
+    await page.screenshot({ path: path.join(outDir, 'page.png') });
+    const cs = await page.evaluate(() => window.lipkitViewer.renderer.outputColorSpace);
+    const clipDur = await page.evaluate(() => window.lipkitViewer.state.clip.duration);
+    // Play from t1 for 0.5 s of wall time: the audio clock moves and the
+    // mixer's time is the audio's.
+    const played = await page.evaluate(async (start) => {
+      const v = window.lipkitViewer;
+      await v.seek(start);
+      await v.play();
+      await new Promise((r) => setTimeout(r, 500));
+      v.pause();
+      await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+      return { audio: v.audio.currentTime, mixer: v.state.mixer.time, start };
+    }, t1);
+    const dAB = await pixelDiff(page, a.png, b.png);
+    const dAA = await pixelDiff(page, a.png, a2.png);
+    console.log('problems ' + problems.length);
+    for (const p of problems) console.log('  ' + p);
+    console.log('output colour space ' + cs);
+    console.log('clip duration ' + clipDur.toFixed(3) + ' s, page duration ' + info.duration.toFixed(3) + ' s');
+    console.log('seek ' + t1 + ' -> audio at ' + a.got.toFixed(3) + ', jawOpen ' + a.jaw.toFixed(4));
+    console.log('seek ' + t2 + ' -> audio at ' + b.got.toFixed(3) + ', jawOpen ' + b.jaw.toFixed(4));
+    console.log('seek ' + t1 + ' again -> audio at ' + a2.got.toFixed(3) + ', jawOpen ' + a2.jaw.toFixed(4));
+    console.log('pixels differing t1 vs t2 ' + dAB.toFixed(4));
+    console.log('pixels differing t1 vs t1 again ' + dAA.toFixed(4));
+    const advanced = played.audio - played.start;
+    console.log('playing 0.5 s advanced the audio by ' + (advanced > 0.1 ? 'more than 0.1 s' : advanced.toFixed(3) + ' s') +
+      ', mixer - audio ' + (Math.abs(played.mixer - Math.min(played.audio, clipDur)) < 1e-3 ? '< 1 ms' : (played.mixer - played.audio).toFixed(3)));
+    if (problems.length > 0) rc = 1;
+  } catch (e) {
+    console.error('viewer-check.js: ' + (e && e.stack ? e.stack : e));
+    rc = 1;
+  } finally {
+    await browser.close();
+  }
+  process.exit(rc);
+})();
