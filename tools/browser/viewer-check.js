@@ -54,9 +54,10 @@ async function pixelDiff(page, a, b) {
   fs.mkdirSync(outDir, { recursive: true });
   const browser = await launch();
   let rc = 0;
+  let problems = [];
   try {
     const page = await browser.newPage({ viewport: { width: 800, height: 900 } });
-    const problems = watchPage(page);
+    problems = watchPage(page);
     await page.goto(url);
     await page.waitForFunction(() => window.lipkitViewer !== undefined, null, { timeout: 10000 });
     const info = await page.evaluate(() => window.lipkitViewer.ready);
@@ -104,7 +105,9 @@ async function pixelDiff(page, a, b) {
       ', mixer - audio ' + (Math.abs(played.mixer - Math.min(played.audio, clipDur)) < 1e-3 ? '< 1 ms' : (played.mixer - played.audio).toFixed(3)));
     if (problems.length > 0) rc = 1;
   } catch (e) {
-    console.error('viewer-check.js: ' + (e && e.stack ? e.stack : e));
+    console.log('problems ' + problems.length);
+    for (const p of problems) console.log('  ' + p);
+    console.error('viewer-check.js: ' + (e && e.message ? e.message : e));
     rc = 1;
   } finally {
     await browser.close();

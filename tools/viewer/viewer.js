@@ -323,8 +323,9 @@ window.addEventListener('keydown', (e) => {
 });
 
 function report(err) {
-  setStatus(String(err && err.message ? err.message : err), true);
-  console.error(err);
+  const message = String(err && err.message ? err.message : err);
+  setStatus(message, true);
+  console.error('lipkit viewer: ' + message);
 }
 
 $('glb-file').addEventListener('change', async (e) => {
