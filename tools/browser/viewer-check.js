@@ -4,10 +4,13 @@
 // screenshot of the face's canvas at each (t1.png, t2.png, and t1 again as
 // t1-again.png) and prints what it found:
 //
-//   node tools/browser/viewer-check.js <page-url> <t1> <t2> <out-dir>
+//   node tools/browser/viewer-check.js [--inputs=<file.glb>,<file.wav>] <page-url> <t1> <t2> <out-dir>
+//
+// With --inputs the files are chosen in the page's two file inputs (as a
+// user does) instead of being named in the URL.
 //
 // Lines: problems N (console errors, page errors, failed requests), each
-// problem, output colour space, clip and audio durations, the audio time
+// problem, the page's status line, output colour space, clip and audio durations, the audio time
 // after each seek, the morph weights of jawOpen at each, the share of the
 // canvas's pixels that differ between t1 and t2 and between t1 and t1 again,
 // and whether playing advances the audio clock and the mixer with it.
@@ -17,12 +20,15 @@ const fs = require('fs');
 const path = require('path');
 const { launch, watchPage } = require('./browser');
 
-if (process.argv.length !== 6) {
-  console.error('Usage: node viewer-check.js <page-url> <t1> <t2> <out-dir>\n' +
+const argv = process.argv.slice(2);
+let inputs = null;
+if (argv.length > 0 && argv[0].startsWith('--inputs=')) inputs = argv.shift().slice(9).split(',');
+if (argv.length !== 4 || (inputs && inputs.length !== 2)) {
+  console.error('Usage: node viewer-check.js [--inputs=<file.glb>,<file.wav>] <page-url> <t1> <t2> <out-dir>\n' +
                 'e.g.: node tools/browser/viewer-check.js "http://127.0.0.1:8000/?glb=u.glb&audio=u.wav" 0.5 1.2 /tmp/shots');
   process.exit(2);
 }
-const [url, t1s, t2s, outDir] = process.argv.slice(2);
+const [url, t1s, t2s, outDir] = argv;
 const t1 = Number(t1s), t2 = Number(t2s);
 
 // Share of pixels (0..1) whose RGB differ by more than 8 in any channel,
@@ -60,7 +66,14 @@ async function pixelDiff(page, a, b) {
     problems = watchPage(page);
     await page.goto(url);
     await page.waitForFunction(() => window.lipkitViewer !== undefined, null, { timeout: 10000 });
-    const info = await page.evaluate(() => window.lipkitViewer.ready);
+    await page.evaluate(() => window.lipkitViewer.ready);
+    if (inputs) {
+      await page.setInputFiles('#glb-file', inputs[0]);
+      await page.waitForFunction(() => window.lipkitViewer.state.clip !== null, null, { timeout: 10000 });
+      await page.setInputFiles('#audio-file', inputs[1]);
+      await page.waitForFunction(() => window.lipkitViewer.state.audioReady, null, { timeout: 10000 });
+    }
+    const info = { duration: await page.evaluate(() => window.lipkitViewer.state.duration) };
     const face = page.locator('#face');
     const shot = async (t, name) => {
       const got = await page.evaluate((x) => window.lipkitViewer.seek(x), t);
@@ -93,6 +106,7 @@ async function pixelDiff(page, a, b) {
     const dAA = await pixelDiff(page, a.png, a2.png);
     console.log('problems ' + problems.length);
     for (const p of problems) console.log('  ' + p);
+    console.log('status: ' + (await page.textContent('#status')));
     console.log('output colour space ' + cs);
     console.log('clip duration ' + clipDur.toFixed(3) + ' s, page duration ' + info.duration.toFixed(3) + ' s');
     console.log('seek ' + t1 + ' -> audio at ' + a.got.toFixed(3) + ', jawOpen ' + a.jaw.toFixed(4));

@@ -241,8 +241,9 @@ function frameCamera(object) {
   const box = new THREE.Box3().setFromObject(object);
   const size = box.getSize(new THREE.Vector3());
   const centre = box.getCenter(new THREE.Vector3());
-  const radius = Math.max(size.x, size.y, size.z) / 2 || 0.1;
-  const dist = radius / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.25;
+  // The face's height and width fill about 90% of the (square) view.
+  const radius = Math.max(size.x, size.y) / 2 || 0.1;
+  const dist = radius / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.1;
   camera.position.set(centre.x, centre.y, centre.z + dist + size.z / 2);
   camera.near = dist / 100;
   camera.far = dist * 100;
