@@ -24,6 +24,10 @@ async function launch() {
     // WebGL on the CPU (SwiftShader through ANGLE): the same pictures on
     // machines with and without a GPU, and no GPU process to fail.
     '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    // GL in the browser process and a software compositor: no separate GPU
+    // process to start, which halved the time of a test on a busy 2-core
+    // machine (4 s against 8 s for a page with one WebGL canvas).
+    '--in-process-gpu', '--disable-gpu-compositing',
     // Audio may start without a click (the tests press no Play button).
     '--autoplay-policy=no-user-gesture-required',
     '--mute-audio',

@@ -80,6 +80,7 @@ function updateDuration() {
   scrub.disabled = state.duration <= 0;
   playButton.disabled = state.duration <= 0;
   drawCurvesBackground();
+  invalidate();
 }
 
 // Sets the animation to time t and renders the face, the curves' playhead
@@ -100,7 +101,17 @@ function renderAt(t) {
     Math.round(t * fps);
 }
 
+// Draws a frame only while playing or after something changed (a seek, a
+// load, an orbit of the camera): WebGL on a CPU (SwiftShader, the tests'
+// headless chromium) would otherwise spend a core redrawing a still face.
+let dirty = true;
+function invalidate() { dirty = true; }
+controls.addEventListener('change', invalidate);
+
 function tick() {
+  requestAnimationFrame(tick);
+  if (!state.playing && !dirty) return;
+  dirty = false;
   let t = time();
   if (state.playing && !hasAudio() && t >= state.duration) {
     state.playing = false;
@@ -109,7 +120,6 @@ function tick() {
     playButton.textContent = 'Play';
   }
   renderAt(t);
-  requestAnimationFrame(tick);
 }
 
 async function play() {
@@ -128,6 +138,7 @@ function pause() {
   if (hasAudio()) audio.pause();
   else state.wallOffset = time();
   state.playing = false;
+  invalidate();
   playButton.textContent = 'Play';
 }
 
@@ -310,8 +321,9 @@ function loadAudio(src, label) {
   });
 }
 
-audio.addEventListener('ended', () => { state.playing = false; playButton.textContent = 'Play'; });
-audio.addEventListener('pause', () => { if (hasAudio()) { state.playing = false; playButton.textContent = 'Play'; } });
+audio.addEventListener('ended', () => { state.playing = false; playButton.textContent = 'Play'; invalidate(); });
+audio.addEventListener('pause', () => { if (hasAudio()) { state.playing = false; playButton.textContent = 'Play'; invalidate(); } });
+audio.addEventListener('seeked', invalidate);
 
 playButton.addEventListener('click', () => { (state.playing ? Promise.resolve(pause()) : play()).catch(report); });
 scrub.addEventListener('input', () => { seek(Number(scrub.value)).catch(report); });
