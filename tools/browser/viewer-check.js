@@ -10,10 +10,12 @@
 // user does) instead of being named in the URL.
 //
 // Lines: problems N (console errors, page errors, failed requests), each
-// problem, the page's status line, output colour space, clip and audio durations, the audio time
-// after each seek, the morph weights of jawOpen at each, the share of the
-// canvas's pixels that differ between t1 and t2 and between t1 and t1 again,
-// and whether playing advances the audio clock and the mixer with it.
+// problem, the page's status line, output colour space, clip and audio
+// durations, the audio time after each seek (t2 by the scrub bar) and the
+// morph weight of jawOpen there, the share of the canvas's pixels that
+// differ between t1 and t2 and between t1 and t1 again, and whether 0.5 s of
+// playing (the Play button, pressed twice) advances the audio clock and the
+// mixer with it.
 // Exits 1 when the page reports a problem or cannot be driven.
 'use strict';
 const fs = require('fs');
@@ -75,8 +77,23 @@ async function pixelDiff(page, a, b) {
     }
     const info = { duration: await page.evaluate(() => window.lipkitViewer.state.duration) };
     const face = page.locator('#face');
-    const shot = async (t, name) => {
-      const got = await page.evaluate((x) => window.lipkitViewer.seek(x), t);
+    // t1 through the page's seek(), t2 by moving the scrub bar as a user does.
+    const shot = async (t, name, scrub) => {
+      let got;
+      if (scrub) {
+        await page.fill('#scrub', String(t));
+        got = await page.evaluate(async (x) => {
+          const v = window.lipkitViewer;
+          const t0 = performance.now();
+          while ((v.audio.seeking || Math.abs(v.audio.currentTime - x) > 1e-3) && performance.now() - t0 < 5000) {
+            await new Promise((r) => setTimeout(r, 10));
+          }
+          await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+          return v.audio.currentTime;
+        }, t);
+      } else {
+        got = await page.evaluate((x) => window.lipkitViewer.seek(x), t);
+      }
       const jaw = await page.evaluate(() => {
         const v = window.lipkitViewer.state;
         return v.mesh.morphTargetInfluences[v.mesh.morphTargetDictionary.jawOpen];
@@ -86,21 +103,23 @@ async function pixelDiff(page, a, b) {
       return { got, jaw, png };
     };
     const a = await shot(t1, 't1.png');
-    const b = await shot(t2, 't2.png');
+    const b = await shot(t2, 't2.png', true);
     const a2 = await shot(t1, 't1-again.png');
     await page.screenshot({ path: path.join(outDir, 'page.png') });
     const cs = await page.evaluate(() => window.lipkitViewer.renderer.outputColorSpace);
     const clipDur = await page.evaluate(() => window.lipkitViewer.state.clip.duration);
     // Play from t1 for 0.5 s of wall time: the audio clock moves and the
-    // mixer's time is the audio's.
+    // mixer's time is the audio's;
+    // with the Play button (pressed again to pause).
+    await page.evaluate((x) => window.lipkitViewer.seek(x), t1);
+    await page.click('#play');
+    await page.waitForFunction(() => window.lipkitViewer.state.playing, null, { timeout: 5000 });
+    await page.waitForTimeout(500);
+    await page.click('#play');
     const played = await page.evaluate(async (start) => {
       const v = window.lipkitViewer;
-      await v.seek(start);
-      await v.play();
-      await new Promise((r) => setTimeout(r, 500));
-      v.pause();
       await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-      return { audio: v.audio.currentTime, mixer: v.state.mixer.time, start };
+      return { audio: v.audio.currentTime, mixer: v.state.mixer.time, start, playing: v.state.playing };
     }, t1);
     const dAB = await pixelDiff(page, a.png, b.png);
     const dAA = await pixelDiff(page, a.png, a2.png);
@@ -110,11 +129,12 @@ async function pixelDiff(page, a, b) {
     console.log('output colour space ' + cs);
     console.log('clip duration ' + clipDur.toFixed(3) + ' s, page duration ' + info.duration.toFixed(3) + ' s');
     console.log('seek ' + t1 + ' -> audio at ' + a.got.toFixed(3) + ', jawOpen ' + a.jaw.toFixed(4));
-    console.log('seek ' + t2 + ' -> audio at ' + b.got.toFixed(3) + ', jawOpen ' + b.jaw.toFixed(4));
+    console.log('scrub bar to ' + t2 + ' -> audio at ' + b.got.toFixed(3) + ', jawOpen ' + b.jaw.toFixed(4));
     console.log('seek ' + t1 + ' again -> audio at ' + a2.got.toFixed(3) + ', jawOpen ' + a2.jaw.toFixed(4));
     console.log('pixels differing t1 vs t2 ' + dAB.toFixed(4));
     console.log('pixels differing t1 vs t1 again ' + dAA.toFixed(4));
     const advanced = played.audio - played.start;
+    if (played.playing) console.log('still playing after the second click on Play');
     console.log('playing 0.5 s advanced the audio by ' + (advanced > 0.1 ? 'more than 0.1 s' : advanced.toFixed(3) + ' s') +
       ', mixer - audio ' + (Math.abs(played.mixer - Math.min(played.audio, clipDur)) < 1e-3 ? '< 1 ms' : (played.mixer - played.audio).toFixed(3)));
     if (problems.length > 0) rc = 1;
