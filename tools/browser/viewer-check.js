@@ -119,7 +119,8 @@ async function pixelDiff(page, a, b) {
     const played = await page.evaluate(async (start) => {
       const v = window.lipkitViewer;
       await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-      return { audio: v.audio.currentTime, mixer: v.state.mixer.time, start, playing: v.state.playing };
+      return { audio: v.audio.currentTime, mixer: v.state.mixer.time, start, playing: v.state.playing,
+               scrub: Number(document.getElementById('scrub').value) };
     }, t1);
     const dAB = await pixelDiff(page, a.png, b.png);
     const dAA = await pixelDiff(page, a.png, a2.png);
@@ -136,7 +137,8 @@ async function pixelDiff(page, a, b) {
     const advanced = played.audio - played.start;
     if (played.playing) console.log('still playing after the second click on Play');
     console.log('playing 0.5 s advanced the audio by ' + (advanced > 0.1 ? 'more than 0.1 s' : advanced.toFixed(3) + ' s') +
-      ', mixer - audio ' + (Math.abs(played.mixer - Math.min(played.audio, clipDur)) < 1e-3 ? '< 1 ms' : (played.mixer - played.audio).toFixed(3)));
+      ', mixer - audio ' + (Math.abs(played.mixer - Math.min(played.audio, clipDur)) < 1e-3 ? '< 1 ms' : (played.mixer - played.audio).toFixed(3)) +
+      ', scrub bar - audio ' + (Math.abs(played.scrub - played.audio) < 1e-3 ? '< 1 ms' : (played.scrub - played.audio).toFixed(3)));
     if (problems.length > 0) rc = 1;
   } catch (e) {
     console.log('problems ' + problems.length);

@@ -95,7 +95,7 @@ function renderAt(t) {
   controls.update();
   renderer.render(scene, camera);
   drawPlayhead(t);
-  if (document.activeElement !== scrub) scrub.value = String(t);
+  if (!scrubbing) scrub.value = String(t);  // not under the user's pointer
   const fps = 60;
   clockLabel.textContent = t.toFixed(3) + ' / ' + state.duration.toFixed(3) + ' s, frame ' +
     Math.round(t * fps);
@@ -105,6 +105,7 @@ function renderAt(t) {
 // load, an orbit of the camera): WebGL on a CPU (SwiftShader, the tests'
 // headless chromium) would otherwise spend a core redrawing a still face.
 let dirty = true;
+let scrubbing = false;
 function invalidate() { dirty = true; }
 controls.addEventListener('change', invalidate);
 
@@ -330,7 +331,8 @@ scrub.addEventListener('input', () => { seek(Number(scrub.value)).catch(report);
 let dragging = false;
 curvesCanvas.addEventListener('pointerdown', (e) => { dragging = true; seek(timeAtCurvesX(e.clientX)).catch(report); });
 curvesCanvas.addEventListener('pointermove', (e) => { if (dragging) seek(timeAtCurvesX(e.clientX)).catch(report); });
-window.addEventListener('pointerup', () => { dragging = false; });
+scrub.addEventListener('pointerdown', () => { scrubbing = true; });
+window.addEventListener('pointerup', () => { dragging = false; scrubbing = false; });
 window.addEventListener('keydown', (e) => {
   if (e.code === 'Space' && e.target.tagName !== 'INPUT') { e.preventDefault(); playButton.click(); }
 });
