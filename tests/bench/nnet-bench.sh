@@ -72,7 +72,7 @@ echo "OpenBLAS kernels: OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-(unset)}"
 for t in 1 2; do
   export OMP_NUM_THREADS=$t OPENBLAS_NUM_THREADS=$t MKL_NUM_THREADS=$t OMP_WAIT_POLICY=PASSIVE
   peak=$(for r in 1 2 3; do "$work/sgemm-peak" 1024 9 "$t"; done | median)
-  tr=() fw=() fwp=() ptr=() pfw=()
+  tr=() fw=() fwp=() ptr=() pfw=() fw8=()
   for r in $(seq "$runs"); do
     "$bin/nnet-train-frame" --print-args=false --num-threads=$t --max-iters=1 \
       --minibatch-size=256 --learn-rate=1e-5 --momentum=0.9 \
@@ -84,6 +84,11 @@ for t in 1 2; do
     e=$(date +%s.%N)
     fwp+=("$(awk -v s="$s" -v e="$e" -v n="$frames" 'BEGIN{printf "%.0f", n/(e-s)}')")
     fw+=("$(sed -n 's/.*frames, \([0-9]*\) frames\/s in the network.*/\1/p' forward.log)")
+    if [ "$t" = 1 ]; then
+      "$bin/nnet-forward" --print-args=false --int8 --num-components=15 \
+        am.nnet "ark:$feats" ark:/dev/null 2> forward8.log
+      fw8+=("$(sed -n 's/.*frames, \([0-9]*\) frames\/s in the network.*/\1/p' forward8.log)")
+    fi
     if $have_torch; then
       out=$($PY "$here/nnet-peer.py" "$t" "$senones" $((frames / 256)))
       ptr+=("$(echo "$out" | awk '/^train/{print $2}')")
@@ -97,12 +102,16 @@ for t in 1 2; do
   echo "threads $t: sgemm peak $peak GFLOP/s (1024^3)"
   echo "  lipkit  train   $mtr frames/s  ($gf GFLOP/s, $(awk -v a="$gf" -v b="$peak" 'BEGIN{printf "%.0f", 100*a/b}')% of sgemm peak)   runs: ${tr[*]}"
   echo "  lipkit  forward $mfw frames/s to the bottleneck (in the network; whole process incl. model load and I/O: $mfwp)   runs: ${fw[*]}"
+  if [ "$t" = 1 ]; then
+    mfw8=$(printf '%s\n' "${fw8[@]}" | median)
+    echo "  lipkit  forward --int8 $mfw8 frames/s to the bottleneck ($(grep -o '[a-zA-Z0-9 -]* kernel' forward8.log | head -1))   runs: ${fw8[*]}"
+  fi
   if $have_torch; then
     mptr=$(printf '%s\n' "${ptr[@]}" | median)
     mpfw=$(printf '%s\n' "${pfw[@]}" | median)
     echo "  pytorch train   $mptr frames/s   runs: ${ptr[*]}"
     echo "  pytorch forward $mpfw frames/s to the bottleneck (in memory)   runs: ${pfw[*]}"
-    echo "  ratio lipkit/pytorch: train $(awk -v a="$mtr" -v b="$mptr" 'BEGIN{printf "%.2f", a/b}')x, forward $(awk -v a="$mfw" -v b="$mpfw" 'BEGIN{printf "%.2f", a/b}')x"
+    echo "  ratio lipkit/pytorch: train $(awk -v a="$mtr" -v b="$mptr" 'BEGIN{printf "%.2f", a/b}')x, forward $(awk -v a="$mfw" -v b="$mpfw" 'BEGIN{printf "%.2f", a/b}')x$([ "$t" = 1 ] && awk -v a="$mfw8" -v b="$mpfw" 'BEGIN{printf ", forward --int8 %.2fx", a/b}')"
   else
     echo "  pytorch: python3-torch not installed; peer not run (DESIGN.md states ~850 frames/s on 1 thread, 1100-1400 on 2)"
   fi
