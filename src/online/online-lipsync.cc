@@ -3,11 +3,10 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "online/online-lipsync.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 
 #include "base/log.h"
+#include "util/file-utils.h"
 #include "util/parse-options.h"
 
 namespace lipkit {
@@ -28,13 +27,6 @@ void OnlineLipSyncOptions::Register(OptionsItf *opts) {
                  "activations per frame; AVX-512 VNNI where the CPU has it): "
                  "faster, BSCs within about 0.005 of the float network's");
 }
-
-namespace {
-bool FileExists(const std::string &path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-}  // namespace
 
 LipSyncModel::LipSyncModel(const std::string &dir,
                            const OnlineLipSyncOptions &opts)
