@@ -210,6 +210,26 @@ TEST(OnlineLipSync, FramesComeOutWithTheStatedDelay) {
   }
 }
 
+TEST(OnlineLipSync, FramesPerChunkSameNumbersBoundedDelay) {
+  const std::string dir = MakeRegressorDir(true, kPp);
+  OnlineLipSyncOptions opts;
+  opts.frames_per_chunk = 4;
+  LipSyncModel model(dir, opts), one(dir, OnlineLipSyncOptions());
+  const std::vector<float> x = TestSignal(16000, 1.5, 8);
+  EXPECT_LT(MaxDiff(Online(model, x, 16000, [] { return int64(160); }),
+                    Offline(one, x, 16000)), 1e-5);
+  OnlineLipSync ol(&model);
+  EXPECT_EQ(ol.DelayFrames(), OnlineLipSync(&one).DelayFrames() + 3);
+  const FrameGeometry geom(model.GetFbankOptions().frame_opts);
+  for (int64 pos = 0; pos + 160 <= static_cast<int64>(x.size()); pos += 160) {
+    ol.AcceptWaveform(16000, x.data() + pos, 160);
+    const int64 feats = geom.NumFrames(pos + 160);
+    EXPECT_GE(ol.NumFramesReady(), std::max<int64>(0, feats - ol.DelayFrames()));
+  }
+  opts.frames_per_chunk = 0;
+  EXPECT_THROW(LipSyncModel(dir, opts), Error);
+}
+
 TEST(OnlineLipSync, ErrorsNameTheProblem) {
   const std::string dir = MakeRegressorDir(false, "");
   LipSyncModel model(dir, OnlineLipSyncOptions());

@@ -26,11 +26,17 @@ void OnlineLipSyncOptions::Register(OptionsItf *opts) {
                  "Run the network in int8 (weights per output channel, "
                  "activations per frame; AVX-512 VNNI where the CPU has it): "
                  "faster, BSCs within about 0.005 of the float network's");
+  opts->Register("frames-per-chunk", &frames_per_chunk,
+                 "Feature frames given to the network at a time: more run "
+                 "faster (one product over several frames) and add "
+                 "frames-per-chunk - 1 frames of look-ahead");
 }
 
 LipSyncModel::LipSyncModel(const std::string &dir,
                            const OnlineLipSyncOptions &opts)
-    : postprocess_(opts.postprocess) {
+    : postprocess_(opts.postprocess), frames_per_chunk_(opts.frames_per_chunk) {
+  if (frames_per_chunk_ < 1 || frames_per_chunk_ > 1000)
+    LK_ERR << "--frames-per-chunk must be in [1, 1000], got " << frames_per_chunk_;
   const std::string nnet_file = dir + "/final.nnet",
                     fbank_file = dir + "/fbank.conf",
                     names_file = dir + "/target_names.txt";
@@ -89,7 +95,8 @@ OnlineLipSync::OnlineLipSync(const LipSyncModel *model)
 }
 
 int32 OnlineLipSync::DelayFrames() const {
-  return nnet_.RightContext() + (pp_ ? pp_->Delay() : 0);
+  return nnet_.RightContext() + (pp_ ? pp_->Delay() : 0) +
+         model_->FramesPerChunk() - 1;
 }
 
 double OnlineLipSync::LookAheadMs() const {
@@ -111,13 +118,13 @@ void OnlineLipSync::AcceptWaveform(float sampling_rate, const float *samples,
                                    int64 n) {
   if (finished_) LK_ERR << "AcceptWaveform() after InputFinished() (Reset() first)";
   fbank_.AcceptWaveform(sampling_rate, samples, n);
-  Pump();
+  Pump(false);
 }
 
 void OnlineLipSync::InputFinished() {
   if (finished_) return;
   fbank_.InputFinished();
-  Pump();
+  Pump(true);
   net_out_.resize(0, nnet_.OutputDim());
   nnet_.InputFinished(&net_out_);
   if (pp_) {
@@ -130,9 +137,10 @@ void OnlineLipSync::InputFinished() {
   finished_ = true;
 }
 
-void OnlineLipSync::Pump() {
+void OnlineLipSync::Pump(bool at_end) {
   const int64 n = fbank_.NumFramesReady();
   if (n == num_feats_used_) return;
+  if (!at_end && n - num_feats_used_ < model_->FramesPerChunk()) return;
   fbank_.GetFrames(num_feats_used_, n, &feats_);
   num_feats_used_ = n;
   // Filterbank frames are not needed again once the network has them.

@@ -49,6 +49,10 @@ struct OnlineLipSyncOptions {
   bool causal_bias = true;
   /// Run the network with int8 weights and activations (nnet-int8.h).
   bool int8 = false;
+  /// Feature frames given to the network at a time (Kaldi online2's
+  /// frames-per-chunk): more frames per product run faster and add
+  /// frames_per_chunk - 1 frames to the look-ahead.
+  int32 frames_per_chunk = 1;
   void Register(OptionsItf *opts);
 };
 
@@ -67,6 +71,7 @@ class LipSyncModel {
   const BscNames &Names() const { return names_; }
   const VectorD &Scales() const { return scales_; }
   bool Postprocess() const { return postprocess_; }
+  int32 FramesPerChunk() const { return frames_per_chunk_; }
   /// Video frames per second of the output (fbank.conf's --frame-rate).
   double FrameRate() const;
   /// Where the post-processing options came from ("" for the defaults).
@@ -80,6 +85,7 @@ class LipSyncModel {
   BscNames names_;
   VectorD scales_;
   bool postprocess_;
+  int32 frames_per_chunk_;
   std::string pp_source_;
 };
 
@@ -103,7 +109,7 @@ class OnlineLipSync {
   const BscNames &Names() const { return model_->Names(); }
   double FrameRate() const { return model_->FrameRate(); }
   /// Output delay in frames: the network's right context plus the
-  /// post-processing's.
+  /// post-processing's, plus frames_per_chunk - 1.
   int32 DelayFrames() const;
   int32 NetworkRightContext() const { return nnet_.RightContext(); }
   int32 PostprocessDelay() const { return pp_ ? pp_->Delay() : 0; }
@@ -113,7 +119,9 @@ class OnlineLipSync {
   void Reset();
 
  private:
-  void Pump();
+  // Runs the network on the new feature frames (at least frames_per_chunk
+  // of them, unless at_end).
+  void Pump(bool at_end);
   void Store(const MatrixF &rows);
 
   const LipSyncModel *model_;

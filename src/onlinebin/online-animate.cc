@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "base/log.h"
@@ -154,7 +155,11 @@ int main(int argc, char *argv[]) {
     if (timecode_rate == 0) timecode_rate = std::ceil(fps - 1e-9);
     LK_LOG << "look-ahead " << lipsync.LookAheadMs() << " ms: "
            << lipsync.NetworkRightContext() << " frames of network right context + "
-           << lipsync.PostprocessDelay() << " of post-processing at " << fps
+           << lipsync.PostprocessDelay() << " of post-processing"
+           << (opts.frames_per_chunk > 1
+                   ? " + " + std::to_string(opts.frames_per_chunk - 1) + " of --frames-per-chunk"
+                   : std::string())
+           << " at " << fps
            << " fps, plus the " << model.GetFbankOptions().frame_opts.frame_length_ms
            << " ms frame; post-processing: "
            << (!model.Postprocess() ? std::string("off")

@@ -34,11 +34,12 @@ for size in paper quick; do
   cp "$root/tests/data/online/regressor/fbank.conf" "$dir/"
   cp "$root/conf/bsc_names_speech32.txt" "$dir/target_names.txt"
   printf -- '--median-window=5\n--bias-window=0\n' > "$dir/postprocess.conf"
-  for prec in float int8; do
+  for prec in float int8 int8-chunk2; do
   p50=() p99=() rtf=() mem=() off=()
   for r in $(seq "$runs"); do
     /usr/bin/time -f '%M' -o "$work/mem" "$bin/online-animate" --chunk-ms=10 --output-format=jsonl \
-      --int8=$([ $prec = int8 ] && echo true || echo false) "$dir" "$wav" /dev/null 2> "$work/log"
+      --int8=$([ $prec = float ] && echo false || echo true) \
+      --frames-per-chunk=$([ $prec = int8-chunk2 ] && echo 2 || echo 1) "$dir" "$wav" /dev/null 2> "$work/log"
     line=$(grep 'Wrote' "$work/log")
     p50+=("$(echo "$line" | sed -n 's/.*p50 \([0-9.e-]*\) ms.*/\1/p')")
     p99+=("$(echo "$line" | sed -n 's/.*p99 \([0-9.e-]*\) ms.*/\1/p')")
@@ -47,7 +48,7 @@ for size in paper quick; do
     echo "u $wav" > "$work/wav.scp"
     s=$(date +%s.%N)
     "$bin/compute-lmfb" --config="$dir/fbank.conf" scp:"$work/wav.scp" ark:- 2> /dev/null |
-      "$bin/nnet-forward" --int8=$([ $prec = int8 ] && echo true || echo false) "$dir/final.nnet" ark:- ark:- 2> /dev/null |
+      "$bin/nnet-forward" --int8=$([ $prec = float ] && echo false || echo true) "$dir/final.nnet" ark:- ark:- 2> /dev/null |
       "$bin/bsc-postprocess" --config="$dir/postprocess.conf" --names="$dir/target_names.txt" ark:- ark:/dev/null 2> /dev/null
     e=$(date +%s.%N)
     off+=("$(awk -v s="$s" -v e="$e" -v d="$dur" 'BEGIN{printf "%.1f", d/(e-s)}')")
