@@ -103,6 +103,8 @@ if [ $# -ne 0 ]; then printf '%s\n' "$usage" >&2; exit 1; fi
 [ -n "$cmd" ] || cmd=utils/run.pl
 root="$LIPKIT_ROOT"
 err() { echo "run.sh: $*" >&2; exit 1; }
+[ -z "$am_context" ] || [[ "$am_context" =~ ^[0-9]+,[0-9]+$ ]] ||
+  err "--am-context must be L,R (frames before and after, e.g. 18,2), got '$am_context'"
 case "$am_targets" in sat|mono) ;; *) err "--am-targets must be sat or mono, got '$am_targets'" ;; esac
 if $smbr && [ "$am_targets" != mono ]; then
   err "--smbr true needs --am-targets mono: the sMBR denominator graph is built over context-independent pdfs and cannot expand triphone context yet"
@@ -204,7 +206,6 @@ if $augment; then
 fi
 
 if [ -n "$am_context" ]; then
-  [[ "$am_context" =~ ^[0-9]+,[0-9]+$ ]] || err "--am-context must be L,R (two frame counts), got '$am_context'"
   nn_opts="$nn_opts --left-context ${am_context%,*} --right-context ${am_context#*,}"
 fi
 if run_stage 3; then
