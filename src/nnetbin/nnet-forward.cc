@@ -89,7 +89,9 @@ int main(int argc, char *argv[]) {
       if (num_threads != 1) LK_ERR << "--int8 runs on one thread (--num-threads=1)";
       int8_nnet.reset(new Int8Nnet(&nnet));
       LK_LOG << "int8: " << int8_nnet->NumQuantized() << " layers quantised, "
-             << (Int8UsesVnni() ? "AVX-512 VNNI" : "portable") << " kernel";
+             << (Int8UsesVnni() ? "AVX-512 VNNI kernel"
+                                : "portable kernel (this CPU has no AVX-512 VNNI: "
+                                  "slower than float)");
     }
     SequentialBaseFloatMatrixReader reader(po.GetArg(2));
     BaseFloatMatrixWriter writer(po.GetArg(3));

@@ -19,6 +19,7 @@
 #include "feat/wave-reader.h"
 #include "matrix/table-types.h"
 #include "nnet/nnet-math.h"
+#include "nnet/nnet-int8.h"
 #include "online/online-lipsync.h"
 #include "util/parse-options.h"
 
@@ -165,7 +166,11 @@ int main(int argc, char *argv[]) {
            << (!model.Postprocess() ? std::string("off")
                : model.PostprocessSource().empty() ? std::string("bsc-postprocess's defaults")
                : model.PostprocessSource())
-           << (model.Postprocess() && opts.causal_bias ? " (causal bias)" : "");
+           << (model.Postprocess() && opts.causal_bias ? " (causal bias)" : "")
+           << (opts.int8 ? (Int8UsesVnni() ? "; int8, AVX-512 VNNI kernel"
+                                           : "; int8, portable kernel (this CPU has no "
+                                             "AVX-512 VNNI: slower than float)")
+                         : "");
 
     // Input.
     std::unique_ptr<WaveSource> wave;
