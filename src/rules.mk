@@ -11,6 +11,10 @@
 # and every *.cc in it becomes bin/<name>.
 
 CXX ?= g++
+# Where objects, libraries, unit tests and programs go.  `make test-sanitize`
+# builds a second tree with BUILD_DIR=build-asan BIN_DIR=bin-asan.
+BUILD_DIR ?= build
+BIN_DIR ?= bin
 # -mno-avx512f: GCC 12 reports false -Wuninitialized warnings inside Eigen's
 # AVX-512 packet math (log/exp); AVX2 is kept, and OpenBLAS and FFTW choose
 # their own kernels at run time, so the large products still use AVX-512.
@@ -32,7 +36,7 @@ LIB_DIRS := $(filter-out %bin,$(ALL_DIRS))
 
 # Transitive closure of library dependencies.
 lib_closure = $(sort $(1) $(foreach d,$(1),$(call lib_closure,$(LIB_DEPS_$(d)))))
-lib_files = $(patsubst %,build/lib/lib%.a,$(1))
+lib_files = $(patsubst %,$(BUILD_DIR)/lib/lib%.a,$(1))
 lib_ext = $(sort $(foreach d,$(1),$(LIB_EXT_$(d))))
 link_libs = -Wl,--start-group $(call lib_files,$(1)) -Wl,--end-group $(call lib_ext,$(1))
 
@@ -42,31 +46,31 @@ ALL_BINS :=
 
 # Objects depend on the compiler flags: a change of OPT or CXXFLAGS rebuilds
 # everything instead of linking objects compiled two ways.
-FLAGS_STAMP := build/.flags
+FLAGS_STAMP := $(BUILD_DIR)/.flags
 FLAGS_NOW := $(CXX) $(CPPFLAGS) $(LIPKIT_CXXFLAGS)
-$(shell mkdir -p build; [ "$$(cat $(FLAGS_STAMP) 2>/dev/null)" = '$(FLAGS_NOW)' ] || echo '$(FLAGS_NOW)' > $(FLAGS_STAMP))
+$(shell mkdir -p $(BUILD_DIR); [ "$$(cat $(FLAGS_STAMP) 2>/dev/null)" = '$(FLAGS_NOW)' ] || echo '$(FLAGS_NOW)' > $(FLAGS_STAMP))
 
-build/obj/%.o: src/%.cc $(FLAGS_STAMP)
+$(BUILD_DIR)/obj/%.o: src/%.cc $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CXX) $(CPPFLAGS) $(LIPKIT_CXXFLAGS) -c $< -o $@
 
 define lib_template
 $(1)_SRCS := $$(filter-out %-test.cc,$$(wildcard src/$(1)/*.cc))
-$(1)_OBJS := $$(patsubst src/%.cc,build/obj/%.o,$$($(1)_SRCS))
+$(1)_OBJS := $$(patsubst src/%.cc,$(BUILD_DIR)/obj/%.o,$$($(1)_SRCS))
 $(1)_TESTSRCS := $$(wildcard src/$(1)/*-test.cc)
 $(1)_CLOSURE := $$(call lib_closure,$(1))
-build/lib/lib$(1).a: $$($(1)_OBJS)
-	@mkdir -p build/lib
+$(BUILD_DIR)/lib/lib$(1).a: $$($(1)_OBJS)
+	@mkdir -p $(BUILD_DIR)/lib
 	rm -f $$@ && ar rcs $$@ $$^
-ALL_LIBS += build/lib/lib$(1).a
+ALL_LIBS += $(BUILD_DIR)/lib/lib$(1).a
 $$(foreach t,$$($(1)_TESTSRCS),$$(eval $$(call test_template,$(1),$$(basename $$(notdir $$(t))))))
 endef
 
 define test_template
-build/test/$(1)/$(2): build/obj/$(1)/$(2).o $$(call lib_files,$$($(1)_CLOSURE))
+$(BUILD_DIR)/test/$(1)/$(2): $(BUILD_DIR)/obj/$(1)/$(2).o $$(call lib_files,$$($(1)_CLOSURE))
 	@mkdir -p $$(dir $$@)
 	$(CXX) $(LIPKIT_CXXFLAGS) $$< -o $$@ $$(call link_libs,$$($(1)_CLOSURE)) $(GTEST_LIBS) $(LDLIBS_COMMON)
-ALL_TESTS += build/test/$(1)/$(2)
+ALL_TESTS += $(BUILD_DIR)/test/$(1)/$(2)
 endef
 
 define bin_template
@@ -76,10 +80,10 @@ $$(foreach s,$$($(1)_SRCS),$$(eval $$(call prog_template,$(1),$$(basename $$(not
 endef
 
 define prog_template
-bin/$(2): build/obj/$(1)/$(2).o $$(call lib_files,$$($(1)_CLOSURE))
-	@mkdir -p bin
+$(BIN_DIR)/$(2): $(BUILD_DIR)/obj/$(1)/$(2).o $$(call lib_files,$$($(1)_CLOSURE))
+	@mkdir -p $(BIN_DIR)
 	$(CXX) $(LIPKIT_CXXFLAGS) $$< -o $$@ $$(call link_libs,$$($(1)_CLOSURE)) $(LDLIBS_COMMON)
-ALL_BINS += bin/$(2)
+ALL_BINS += $(BIN_DIR)/$(2)
 endef
 
 $(foreach d,$(LIB_DIRS),$(eval $(call lib_template,$(d))))
@@ -87,4 +91,4 @@ $(foreach d,$(BIN_DIRS),$(eval $(call bin_template,$(d))))
 
 all: $(ALL_LIBS) $(ALL_BINS) $(ALL_TESTS)
 
--include $(shell find build/obj -name '*.d' 2>/dev/null)
+-include $(shell find $(BUILD_DIR)/obj -name '*.d' 2>/dev/null)

@@ -4,8 +4,18 @@
 #   tests/run_golden.sh DIR...          run the given case directories
 #   tests/run_golden.sh --regen DIR...  rewrite expected/ from the outputs
 # Prints "golden: N passed, N failed" and exits non-zero on any failure.
+# LIPKIT_BIN=DIR puts DIR instead of bin/ first on the cases' PATH (and
+# exports LIPKIT_BIN, absolute, to them), e.g. bin-asan for
+# `make test-sanitize`.  LIPKIT_SANITIZER_LOGS=1 (set by run_sanitize.sh)
+# sends each case's sanitizer reports to files in its $OUT and fails the
+# case if there are any, whatever its exit status.  LIPKIT_GOLDEN_TIMES=FILE
+# appends each case's wall time to FILE ("time N s <case>").
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
+bindir=$(cd "$root" && cd "${LIPKIT_BIN:-bin}" 2>/dev/null && pwd) ||
+  { echo "LIPKIT_BIN=${LIPKIT_BIN:-bin}: no such directory" >&2; exit 1; }
+export LIPKIT_BIN="$bindir"
+san_logs=${LIPKIT_SANITIZER_LOGS:-0}
 regen=false
 if [ "${1:-}" = "--regen" ]; then regen=true; shift; fi
 cases=()
@@ -26,12 +36,24 @@ for c in "${cases[@]}"; do
   out="$scratch/$(echo "$name" | tr / _)"
   mkdir -p "$out"
   want_rc=0; [ -f "$c/rc" ] && want_rc=$(tr -d ' \n' < "$c/rc")
+  case_start=$SECONDS
+  san_env=()
+  if [ "$san_logs" = 1 ]; then
+    # Outside $OUT (cases compare or list its files).
+    san_dir="$out.san"; mkdir -p "$san_dir"
+    san_env=(ASAN_OPTIONS="${ASAN_OPTIONS:-}:log_path=$san_dir/asan"
+             UBSAN_OPTIONS="${UBSAN_OPTIONS:-}:log_path=$san_dir/ubsan")
+  fi
   ( cd "$c" && export OUT="$out" DATA="$root/tests/data" CASE="$c" \
-      PATH="$root/bin:$root/utils:$PATH" LC_ALL=C OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 && \
+      PATH="$bindir:$root/utils:$PATH" LC_ALL=C OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 \
+      ${san_env[@]+"${san_env[@]}"} && \
       bash -c "set -eo pipefail; source ./cmd" >"$out/stdout" 2>"$out/stderr" </dev/null )
   rc=$?
   msg=""
-  if [ "$rc" != "$want_rc" ]; then
+  if [ "$san_logs" = 1 ] && [ -n "$(ls -A "$san_dir" 2>/dev/null)" ]; then
+    msg="sanitizer report (exit status $rc): $(cat "$san_dir"/* | grep -E 'ERROR|runtime error|SUMMARY' | head -3)
+$(cat "$san_dir"/* | grep -E '^ +#[0-9]+ ' | grep -v -E 'libasan|libubsan|include/c\+\+/' | head -12)"
+  elif [ "$rc" != "$want_rc" ]; then
     msg="exit status $rc, expected $want_rc"
   fi
   if $regen && [ -z "$msg" ] && [ -d "$c/expected" ]; then
@@ -60,7 +82,7 @@ $(diff <(head -c 20000 "$f" | cat -v) <(head -c 20000 "$out/$b" | cat -v) | head
   fi
   if [ -z "$msg" ] && [ -f "$c/check" ]; then
     if ! ( cd "$c" && export OUT="$out" DATA="$root/tests/data" CASE="$c" \
-        PATH="$root/bin:$root/utils:$PATH" LC_ALL=C && \
+        PATH="$bindir:$root/utils:$PATH" LC_ALL=C ${san_env[@]+"${san_env[@]}"} && \
         bash -c "set -eo pipefail; PS4='+ check line \$LINENO: '; set -x; source ./check" ) >"$out/check.log" 2>&1; then
       # The trace's last line of check is the command that failed.
       line=$(grep -E '^\++ check line [0-9]+: ' "$out/check.log" | tail -1 | cut -c1-400)
@@ -68,9 +90,14 @@ $(diff <(head -c 20000 "$f" | cat -v) <(head -c 20000 "$out/$b" | cat -v) | head
 $(grep -vE '^\++ check line ' "$out/check.log" | tail -5)"
     fi
   fi
+  if [ -z "$msg" ] && [ "$san_logs" = 1 ] && [ -n "$(ls -A "$san_dir" 2>/dev/null)" ]; then
+    msg="sanitizer report in check: $(cat "$san_dir"/* | grep -E 'ERROR|runtime error|SUMMARY' | head -3)"
+  fi
+  [ -n "${LIPKIT_GOLDEN_TIMES:-}" ] && echo "time $((SECONDS - case_start)) s $name" >> "$LIPKIT_GOLDEN_TIMES"
   if [ -z "$msg" ]; then
     pass=$((pass + 1))
     rm -rf "$out"
+    [ "$san_logs" = 1 ] && rm -rf "$san_dir"
   else
     fail=$((fail + 1)); failed+=("$name")
     echo "FAIL golden $name: $msg"

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Runs every GoogleTest program under build/test and counts test cases.
 # Prints "unit: N passed, N failed"; exits non-zero on any failure.
+# LIPKIT_BUILD=DIR runs the tests of another build tree (DIR/test), e.g.
+# build-asan for `make test-sanitize`.
 set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
+build=$(cd "$root" && cd "${LIPKIT_BUILD:-build}" 2>/dev/null && pwd) ||
+  { echo "LIPKIT_BUILD=${LIPKIT_BUILD:-build}: no such directory" >&2; exit 1; }
 pass=0; fail=0
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 log=$(mktemp "${TMPDIR:-/tmp}/lipkit-unit.XXXXXX")
@@ -19,6 +23,6 @@ while IFS= read -r t; do
     echo "FAIL unit ${t#$root/}:"; grep -E '^\[  FAILED  \]|Failure|Expected|Which is|actual' "$log" | head -40
   fi
   pass=$((pass + p)); fail=$((fail + f))
-done < <(find "$root/build/test" -type f -name '*-test' -perm -u+x 2>/dev/null | sort)
+done < <(find "$build/test" -type f -name '*-test' -perm -u+x 2>/dev/null | sort)
 echo "unit: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

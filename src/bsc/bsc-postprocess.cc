@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "util/option-ranges.h"
 #include "util/kaldi-io.h"
 #include "util/text-utils.h"
 
@@ -56,6 +57,15 @@ void BscPostprocessOptions::Validate() const {
     LK_ERR << "--bias-average-window must be >= 0, got " << bias_average_window;
   if (!std::isfinite(global_scale) || !std::isfinite(extra_scale))
     LK_ERR << "--global-scale and --extra-scale must be finite";
+  // Stated ranges: windows up to an hour at 1000 frames per second (the
+  // window arithmetic is int32), factors and bounds finite.
+  CheckIntOption("median-window", median_window, 1, 3600001);
+  CheckIntOption("bias-window", bias_window, 0, 3600000);
+  CheckIntOption("bias-average-window", bias_average_window, 0, 3600000);
+  CheckRealOption("global-scale", global_scale, -1.0e6, 1.0e6);
+  CheckRealOption("extra-scale", extra_scale, -1.0e6, 1.0e6);
+  CheckRealOption("clamp-min", clamp_min, -1.0e6, 1.0e6);
+  CheckRealOption("clamp-max", clamp_max, -1.0e6, 1.0e6);
   if (clamp && !(clamp_min <= clamp_max))
     LK_ERR << "--clamp-min (" << clamp_min << ") must not exceed --clamp-max ("
            << clamp_max << ")";

@@ -95,11 +95,22 @@ bool ComputeUtteranceFeatures(const std::string &key, WaveSource *wave,
   StreamingFeatureExtractor extractor(computer);
   const int32 dim = computer->Dim();
   int64 frames_seen = -1;
+  // A pipe's length is known only once it is read (before the first frame
+  // is computed): an empty one is the same error as an empty file.
+  auto check_not_empty = [&]() {
+    if (extractor.LastNumSamples() == 0)
+      LK_ERR << "Utterance " << key << " (" << wave->Name()
+             << ") is empty: 0 samples";
+  };
   if (opts.subtract_mean) {
     MatrixF feats;
     int64 r = 0;
     extractor.Run(
-        source, [&](int64 n) { feats.resize(n, dim); },
+        source,
+        [&](int64 n) {
+          check_not_empty();
+          feats.resize(n, dim);
+        },
         [&](const float *row) {
           std::copy(row, row + dim, feats.row(r++).data());
         });
@@ -113,6 +124,7 @@ bool ComputeUtteranceFeatures(const std::string &key, WaveSource *wave,
     extractor.Run(
         source,
         [&](int64 n) {
+          check_not_empty();
           frames_seen = n;
           writer->Begin(key, n, dim);
         },

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "util/option-ranges.h"
 #include "feat/kaldi-sums.h"
 
 namespace lipkit {
@@ -40,6 +41,7 @@ void FbankOptions::Validate() const {
   mel_opts.Validate();
   if (energy_floor < 0.0f)
     LK_ERR << "--energy-floor must be >= 0, got " << energy_floor;
+  CheckRealOption("energy-floor", energy_floor, 0.0, 1.0e30);
 }
 
 std::string FbankOptions::ToString() const {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "util/option-ranges.h"
 #include "feat/kaldi-sums.h"
 
 namespace lipkit {
@@ -44,6 +45,8 @@ void MfccOptions::Validate() const {
            << mel_opts.num_bins << "]";
   if (energy_floor < 0.0f)
     LK_ERR << "--energy-floor must be >= 0, got " << energy_floor;
+  CheckRealOption("energy-floor", energy_floor, 0.0, 1.0e30);
+  CheckRealOption("cepstral-lifter", cepstral_lifter, 0.0, 1.0e4);
 }
 
 std::string MfccOptions::ToString() const {

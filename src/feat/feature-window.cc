@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "util/option-ranges.h"
 #include "feat/kaldi-sums.h"
 
 namespace lipkit {
@@ -57,6 +58,15 @@ void FrameExtractionOptions::Register(OptionsItf *opts) {
 void FrameExtractionOptions::Validate() const {
   if (!(samp_freq > 0.0f))
     LK_ERR << "--sample-frequency must be positive, got " << samp_freq;
+  // Stated ranges (finite: a float-to-int cast of inf or NaN is undefined),
+  // checked before the sizes in samples are computed from them.
+  CheckRealOption("sample-frequency", samp_freq, 1.0, 1.0e6);
+  CheckRealOption("frame-length", frame_length_ms, 0.0, 10000.0);
+  CheckRealOption("frame-shift", frame_shift_ms, 0.0, 10000.0);
+  CheckRealOption("frame-rate", frame_rate, 0.0, 1.0e6);
+  CheckRealOption("dither", dither, 0.0, 32768.0);
+  CheckRealOption("preemphasis-coefficient", preemph_coeff, 0.0, 1.0);
+  CheckRealOption("blackman-coeff", blackman_coeff, 0.0, 1.0);
   if (WindowSize() < 2)
     LK_ERR << "--frame-length=" << frame_length_ms << " ms gives "
            << WindowSize() << " samples at " << samp_freq

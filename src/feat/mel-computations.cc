@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "util/option-ranges.h"
 #include "feat/kaldi-sums.h"
 
 namespace lipkit {
@@ -27,6 +28,9 @@ void MelBanksOptions::Register(OptionsItf *opts) {
 void MelBanksOptions::Validate() const {
   if (num_bins < 3)
     LK_ERR << "--num-mel-bins must be at least 3, got " << num_bins;
+  CheckIntOption("num-mel-bins", num_bins, 3, 4096);
+  CheckRealOption("low-freq", low_freq, 0.0, 1.0e6);
+  CheckRealOption("high-freq", high_freq, -1.0e6, 1.0e6);
 }
 
 std::string MelBanksOptions::ToString() const {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "base/log.h"
+#include "base/read-limits.h"
 #include "feat/feature-writer.h"
 #include "feat/resample.h"
 #include "feat/wave-table.h"
@@ -79,6 +80,90 @@ TEST(WaveSource, EmptyPipeAndErrors) {
   EXPECT_THROW(missing.Open("tests/data/wav/no_such.wav"), Error);
   WaveSource text;
   EXPECT_THROW(text.Open("tests/data/feat/spk2utt"), Error);
+}
+
+// A WAV file in memory: `claim` samples in the header, `samples` after it
+// (16-bit PCM, or 32-bit float).
+std::string WavBytes(uint32 claim, const std::vector<float> &samples,
+                     bool float_fmt) {
+  auto le = [](std::string *s, uint32 v, int n) {
+    for (int i = 0; i < n; i++) s->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  const int bps = float_fmt ? 4 : 2;
+  std::string b = "RIFF";
+  le(&b, 36 + claim * bps, 4);
+  b += "WAVEfmt ";
+  le(&b, 16, 4);
+  le(&b, float_fmt ? 3 : 1, 2);
+  le(&b, 1, 2);
+  le(&b, 16000, 4);
+  le(&b, 16000 * bps, 4);
+  le(&b, bps, 2);
+  le(&b, bps * 8, 2);
+  b += "data";
+  le(&b, claim * bps, 4);
+  for (float x : samples) {
+    if (float_fmt) {
+      b.append(reinterpret_cast<const char *>(&x), 4);
+    } else {
+      le(&b, static_cast<uint32>(static_cast<int32>(x)) & 0xffff, 2);
+    }
+  }
+  return b;
+}
+
+std::string WriteTemp(const std::string &name, const std::string &bytes) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+TEST(WaveSource, NonFiniteFloatSamplesAreAnErrorNamingTheFile) {
+  std::vector<float> x(1000, 0.25f);
+  x[300] = std::nanf("");
+  const std::string nan_path = WriteTemp("lk-nan.wav", WavBytes(1000, x, true));
+  x[300] = 3e38f;
+  const std::string big_path = WriteTemp("lk-big.wav", WavBytes(1000, x, true));
+  for (const std::string &path : {nan_path, big_path}) {
+    try {
+      ReadWave(path);
+      ADD_FAILURE() << path << ": no error";
+    } catch (const Error &e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("Audio " + path + ": sample 300 (channel 0) is "),
+                std::string::npos)
+          << m;
+    }
+  }
+}
+
+TEST(WaveSource, HeaderPromisingMoreThanTheFileHoldsWarns) {
+  std::vector<float> x(1000, 100.0f);
+  const std::string path = WriteTemp("lk-trunc.wav", WavBytes(4000, x, false));
+  ::testing::internal::CaptureStderr();
+  MatrixF m = ReadWave(path);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(m.cols(), 1000);
+  EXPECT_NE(err.find("Audio " + path + ": its header promises 8000 bytes of "
+                     "sample data but the file holds 2000"),
+            std::string::npos)
+      << err;
+}
+
+TEST(WaveSource, LongerThanTheReadLimitIsRefused) {
+  std::vector<float> x(1000, 100.0f);
+  const std::string path = WriteTemp("lk-long.wav", WavBytes(1000, x, false));
+  SetMaxReadElements(999);
+  try {
+    ReadWave(path);
+    ADD_FAILURE() << "no error";
+  } catch (const Error &e) {
+    EXPECT_NE(std::string(e.what()).find("impossible dimensions 1000 x 1 ("),
+              std::string::npos)
+        << e.what();
+  }
+  SetMaxReadElements(0);
+  EXPECT_EQ(ReadWave(path).cols(), 1000);
 }
 
 TEST(WriteWave16, RoundTripThroughAnArchiveEntry) {

@@ -10,8 +10,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <regex>
 
 #include "base/log.h"
+#include "base/read-limits.h"
 #include "util/kaldi-io.h"
 
 namespace lipkit {
@@ -62,6 +64,21 @@ sf_count_t VioTell(void *user) { return static_cast<VirtualFile *>(user)->pos; }
 uint32 ReadLe32(const unsigned char *p) {
   return uint32(p[0]) | (uint32(p[1]) << 8) | (uint32(p[2]) << 16) |
          (uint32(p[3]) << 24);
+}
+
+// libsndfile reads a file whose header promises more data than it holds
+// (it logs "data : 32000 (should be 8000)") as far as the data goes; Kaldi
+// warns in that case, and so does lipkit, naming the file.
+void WarnIfHeaderPromisesMore(SNDFILE *snd, const std::string &name) {
+  char log[4096];
+  log[0] = '\0';
+  sf_command(snd, SFC_GET_LOG_INFO, log, sizeof(log));
+  static const std::regex re("(^|\n)data : ([0-9]+) \\(should be ([0-9]+)\\)");
+  std::cmatch m;
+  if (std::regex_search(log, m, re))
+    LK_WARN << "Audio " << name << ": its header promises " << m[2]
+            << " bytes of sample data but the file holds " << m[3]
+            << " (truncated file?); reading the samples there are";
 }
 
 }  // namespace
@@ -116,6 +133,12 @@ void WaveSource::Open(const std::string &rxfilename) {
     impl_->vfile.file = impl_->file;
     impl_->vfile.base = offset;
     impl_->vfile.length = int64(ReadLe32(hdr + 4)) + 8;
+    // No further than the archive's end, whatever the entry's header says.
+    if (fseeko(impl_->file, 0, SEEK_END) == 0) {
+      const int64 end = ftello(impl_->file);
+      if (end >= offset)
+        impl_->vfile.length = std::min(impl_->vfile.length, end - offset);
+    }
     impl_->snd = sf_open_virtual(&impl_->vio, SFM_READ, &info, &impl_->vfile);
   } else if (type == InputType::kStandard) {
     impl_->snd = sf_open_fd(0, SFM_READ, &info, 0);
@@ -131,6 +154,7 @@ void WaveSource::Open(const std::string &rxfilename) {
   samp_freq_ = static_cast<float>(info.samplerate);
   num_channels_ = info.channels;
   num_samples_ = pipe ? -1 : static_cast<int64>(info.frames);
+  if (!pipe) WarnIfHeaderPromisesMore(impl_->snd, PrintableRxfilename(rxfilename));
   OpenCommon(rxfilename);
 }
 
@@ -148,6 +172,7 @@ void WaveSource::OpenMemory(std::string bytes, const std::string &name) {
   samp_freq_ = static_cast<float>(info.samplerate);
   num_channels_ = info.channels;
   num_samples_ = static_cast<int64>(info.frames);
+  WarnIfHeaderPromisesMore(impl_->snd, name);
   OpenCommon(name);
 }
 
@@ -156,6 +181,12 @@ void WaveSource::OpenCommon(const std::string &name) {
     LK_ERR << "Audio " << name << " has " << num_channels_ << " channels";
   if (!(samp_freq_ > 0.0f))
     LK_ERR << "Audio " << name << " has sample rate " << samp_freq_;
+  // The shared limit of base/read-limits.h (the length of a pipe is not
+  // known here; what it delivers is counted as it arrives).
+  if (num_samples_ > 0)
+    CheckReadSize("audio " + PrintableRxfilename(name) + " (samples x channels)",
+                  num_samples_, num_channels_);
+  frames_read_ = 0;
   // Integer formats come back divided by 2^(bits-1); floats as stored.
   sf_command(impl_->snd, SFC_SET_NORM_FLOAT, nullptr, SF_TRUE);
 }
@@ -165,7 +196,19 @@ int64 WaveSource::ReadFrames(float *buf, int64 max) {
   const sf_count_t got = sf_readf_float(impl_->snd, buf, max);
   if (got < 0) LK_ERR << "Error reading audio from " << name_;
   const int64 n = static_cast<int64>(got) * num_channels_;
-  for (int64 i = 0; i < n; i++) buf[i] *= kWaveScale;
+  for (int64 i = 0; i < n; i++) {
+    buf[i] *= kWaveScale;
+    // Float files can hold NaN, infinity or values that overflow once
+    // scaled (3e38); features of them would be NaN without a word.
+    if (!std::isfinite(buf[i]))
+      LK_ERR << "Audio " << PrintableRxfilename(name_) << ": sample "
+             << frames_read_ + i / num_channels_ << " (channel "
+             << i % num_channels_ << ") is "
+             << (std::isnan(buf[i]) ? "NaN" : "infinite or too large")
+             << "; expected finite samples (float WAV with NaN or huge "
+             << "values?)";
+  }
+  frames_read_ += got;
   if (got == 0 && sf_error(impl_->snd) != SF_ERR_NO_ERROR)
     LK_ERR << "Error reading audio from " << name_ << ": "
            << sf_strerror(impl_->snd);
@@ -225,11 +268,20 @@ std::string ReadRiffBytes(std::istream &is, const std::string &where) {
     LK_ERR << "Expected a RIFF wave file in " << where << ", found bytes '"
            << std::string(hdr, 4) << "'";
   const uint32 size = ReadLe32(reinterpret_cast<unsigned char *>(hdr + 4));
+  CheckReadSize("wave data in " + where + " (RIFF bytes)", int64(size) + 8);
   std::string bytes(hdr, 8);
-  bytes.resize(8 + static_cast<size_t>(size));
-  if (!is.read(&bytes[8], size))
-    LK_ERR << "Truncated wave data in " << where << ": RIFF header says "
-           << size + 8 << " bytes, got " << 8 + is.gcount();
+  // In chunks, so that a header promising gigabytes allocates only what
+  // actually arrives.
+  const size_t kChunk = 1 << 24;
+  size_t done = 0;
+  while (done < size) {
+    const size_t m = std::min<size_t>(kChunk, size - done);
+    bytes.resize(8 + done + m);
+    if (!is.read(&bytes[8 + done], m))
+      LK_ERR << "Truncated wave data in " << where << ": RIFF header says "
+             << int64(size) + 8 << " bytes, got " << 8 + done + is.gcount();
+    done += m;
+  }
   return bytes;
 }
 

@@ -66,6 +66,7 @@ class WaveSource {
   float samp_freq_ = 0.0f;
   int32 num_channels_ = 0;
   int64 num_samples_ = 0;
+  int64 frames_read_ = 0;
   std::string name_;
 };
 

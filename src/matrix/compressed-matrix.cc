@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "base/log.h"
+#include "base/read-limits.h"
 #include "matrix/kaldi-matrix.h"
 #include "util/io-funcs.h"
 
@@ -353,12 +354,7 @@ void CompressedMatrix::ReadAfterToken(std::istream &is,
     for (int i = 0; i < 4 && is.peek() == 0; ++i) is.get();
     return;
   }
-  if (h.num_rows < 0 || h.num_cols < 0 ||
-      static_cast<int64>(h.num_rows) * h.num_cols >
-          std::numeric_limits<int32>::max())
-    LK_ERR << "Reading compressed matrix (" << token
-           << "): impossible dimensions " << h.num_rows << " x "
-           << h.num_cols;
+  CheckReadSize("compressed matrix (" + token + ")", h.num_rows, h.num_cols);
   int64 size = StoredSize(token, h.num_rows, h.num_cols);
   // The buffer grows (doubling, from 16 MB) only as data actually arrives,
   // so a corrupt header cannot make us allocate and zero gigabytes; typical

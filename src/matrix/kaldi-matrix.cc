@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "base/log.h"
+#include "base/read-limits.h"
 #include "matrix/compressed-matrix.h"
 #include "util/io-funcs.h"
 #include "util/text-utils.h"
@@ -22,10 +23,6 @@
 namespace lipkit {
 
 namespace {
-
-// Larger element counts are taken as corrupt headers rather than allocated:
-// Kaldi indexes matrices with int32, so it cannot have written them.
-const int64 kMaxElements = std::numeric_limits<int32>::max();
 
 template <typename Real>
 const char *RealName() {
@@ -67,14 +64,10 @@ int32 ReadDim(std::istream &is, const char *what, const std::string &token) {
   return v;
 }
 
+// The shared limit of base/read-limits.h (larger counts are taken as
+// corrupt headers rather than allocated).
 void CheckDims(int64 rows, int64 cols, const std::string &token) {
-  if (rows < 0 || cols < 0)
-    LK_ERR << "Reading " << token << ": impossible dimensions " << rows
-           << " x " << cols;
-  if (rows * cols > kMaxElements)
-    LK_ERR << "Reading " << token << ": impossible dimensions " << rows
-           << " x " << cols << " (more than " << kMaxElements
-           << " elements; corrupt header?)";
+  CheckReadSize(token, rows, cols);
 }
 
 // Reads rows*cols raw values of type T in one read() call, so large
@@ -187,6 +180,7 @@ void ReadTextMatrix(std::istream &is, Matrix<Real> *m) {
            << DescribeChar(c);
   sb->sbumpc();
   std::vector<Real> data;
+  const int64 limit = MaxReadElements();  // checked as the data arrives
   int64 num_cols = -1, num_rows = 0, cur = 0;
   std::string word;
   // Each newline ends a row; blank lines are ignored.
@@ -224,6 +218,8 @@ void ReadTextMatrix(std::istream &is, Matrix<Real> *m) {
         LK_ERR << "Reading matrix in text mode: expected a number or ']' in "
                << "row " << num_rows << ", got '" << word << "'";
       data.push_back(v);
+      if (static_cast<int64>(data.size()) > limit)
+        CheckReadSize("text matrix", static_cast<int64>(data.size()));
       ++cur;
     }
   }
@@ -246,6 +242,7 @@ void ReadTextVector(std::istream &is, Vector<Real> *v) {
            << DescribeChar(c);
   sb->sbumpc();
   std::vector<Real> data;
+  const int64 limit = MaxReadElements();  // checked as the data arrives
   std::string word;
   while (true) {
     c = SkipAllWhite(sb);
@@ -262,10 +259,11 @@ void ReadTextVector(std::istream &is, Vector<Real> *v) {
       LK_ERR << "Reading vector in text mode: expected a number or ']' at "
              << "element " << data.size() << ", got '" << word << "'";
     data.push_back(x);
+    if (static_cast<int64>(data.size()) > limit)
+      CheckReadSize("text vector", static_cast<int64>(data.size()));
   }
   ConsumeAfterClose(sb);
-  if (static_cast<int64>(data.size()) > kMaxElements)
-    LK_ERR << "Reading vector in text mode: too many elements";
+  CheckReadSize("text vector", static_cast<int64>(data.size()));
   v->resize(static_cast<Eigen::Index>(data.size()));
   if (!data.empty())
     std::memcpy(v->data(), data.data(), data.size() * sizeof(Real));
@@ -384,6 +382,7 @@ void ReadKaldiVector(std::istream &is, bool binary, Vector<Real> *v) {
     LK_ERR << "Reading vector: expected token FV or DV, got '" << token << "'";
   int32 dim = ReadDim(is, "dimension", token);
   if (dim < 0) LK_ERR << "Reading " << token << ": impossible dimension " << dim;
+  CheckReadSize(token, dim);
   if (token == VectorToken<Real>()) {
     Allocate(dim, 1, token, v);
     ReadRawBlock(is, -1, dim, token, v->data());

@@ -12,7 +12,11 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "base/log.h"
 #include "util/io-funcs.h"
 
 namespace lipkit {
@@ -311,6 +315,93 @@ TEST(ProtoLine, RejectsUnknownField) {
     EXPECT_NE(std::string(e.what()).find("<Colour>"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("proto line 2"), std::string::npos);
   }
+}
+
+// ---- corrupt headers: the shared read limit, no int32 overflow --------
+
+std::string ReadError(const std::string &bytes) {
+  std::istringstream is(bytes);
+  try {
+    Component<float>::Read(is, true);
+  } catch (const Error &e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string Header(const std::string &type, int32 out, int32 in) {
+  std::ostringstream os;
+  WriteToken(os, true, type);
+  WriteBasicType(os, true, out);
+  WriteBasicType(os, true, in);
+  return os.str();
+}
+
+TEST(ComponentRead, HugeDimensionsAreRefusedBeforeAllocation) {
+  std::string e = ReadError(Header("<AffineTransform>", 1000000, 1000000));
+  EXPECT_NE(e.find("Reading <AffineTransform> weights: impossible dimensions "
+                   "1000000 x 1000000 (1000000000000 elements"),
+            std::string::npos)
+      << e;
+  // Dimensions that fit, weights whose matrix header claims 10^12 entries.
+  std::ostringstream os;
+  os << Header("<AffineTransform>", 4, 3);
+  WriteToken(os, true, "<LearnRateCoef>");
+  WriteBasicType(os, true, 1.0f);
+  WriteToken(os, true, "<BiasLearnRateCoef>");
+  WriteBasicType(os, true, 1.0f);
+  WriteToken(os, true, "FM");
+  WriteBasicType(os, true, int32(1000000));
+  WriteBasicType(os, true, int32(1000000));
+  e = ReadError(os.str());
+  EXPECT_NE(e.find("Reading FM: impossible dimensions 1000000 x 1000000"),
+            std::string::npos)
+      << e;
+  // A <GlobalNormalize> of 2^31 - 1 dims allocates nothing before its
+  // vectors are read (it used to zero 16 GB in its constructor).
+  e = ReadError(Header("<GlobalNormalize>", 2147483647, 2147483647));
+  EXPECT_NE(e.find("<Mean>"), std::string::npos) << e;
+}
+
+TEST(ComponentRead, ConvolutionGeometryThatOverflowsInt32IsRefused) {
+  // 65537 x 65536 = 2^32 + 65536, which wrapped in int32 to the input dim.
+  std::ostringstream os;
+  os << Header("<TimeFreqConvolution>", 65536, 65536);
+  for (auto kv : {std::make_pair("<NumFrames>", 65537),
+                  std::make_pair("<NumBins>", 65536),
+                  std::make_pair("<PatchBins>", 1),
+                  std::make_pair("<PatchStep>", 1),
+                  std::make_pair("<NumFilters>", 1)}) {
+    WriteToken(os, true, kv.first);
+    WriteBasicType(os, true, int32(kv.second));
+  }
+  std::string e = ReadError(os.str());
+  EXPECT_NE(e.find("convolution input dim 65536 is not frames x bins = 65537 x "
+                   "65536 = 4295032832"),
+            std::string::npos)
+      << e;
+  // Frames x patch bins beyond the limit, the input dim consistent.
+  std::ostringstream os2;
+  os2 << Header("<TimeFreqConvolution>", 3, 2000000000);
+  for (auto kv : {std::make_pair("<NumFrames>", 1000000000),
+                  std::make_pair("<NumBins>", 2),
+                  std::make_pair("<PatchBins>", 2),
+                  std::make_pair("<PatchStep>", 1),
+                  std::make_pair("<NumFilters>", 3)}) {
+    WriteToken(os2, true, kv.first);
+    WriteBasicType(os2, true, int32(kv.second));
+  }
+  e = ReadError(os2.str());
+  EXPECT_NE(e.find("impossible dimensions 3 x 1000000000 x 2"), std::string::npos)
+      << e;
+}
+
+TEST(ComponentRead, SpliceOutputDimThatOverflowsInt32IsRefused) {
+  std::ostringstream os;
+  os << Header("<Splice>", 4, 1 << 30);
+  WriteIntegerVector(os, true, std::vector<int32>{-1, 0, 1, 2});
+  std::string e = ReadError(os.str());
+  EXPECT_NE(e.find("does not fit int32"), std::string::npos) << e;
 }
 
 }  // namespace

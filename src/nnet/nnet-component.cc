@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "base/log.h"
+#include "base/read-limits.h"
 #include "matrix/kaldi-matrix.h"
 #include "nnet/nnet-parallel.h"
 #include "util/io-funcs.h"
@@ -127,6 +129,12 @@ std::unique_ptr<Component<Real>> Component<Real>::Read(std::istream &is,
   if (input_dim <= 0 || output_dim <= 0)
     LK_ERR << "Component " << token << " has bad dimensions " << input_dim
            << " -> " << output_dim;
+  // The shared limit of base/read-limits.h: a frame of either side, and
+  // the weights of a full transform, before anything is allocated.
+  CheckReadSize(token + " input dim", input_dim);
+  CheckReadSize(token + " output dim", output_dim);
+  if (token == "<AffineTransform>" || token == "<LinearTransform>")
+    CheckReadSize(token + " weights", output_dim, input_dim);
   std::unique_ptr<Component> c = NewOfType(token, input_dim, output_dim);
   if (!c) LK_ERR << "Unknown component type " << token;
   c->ReadData(is, binary);
@@ -438,21 +446,36 @@ void TimeFreqConvolution<Real>::SetGeometry(int32 num_frames, int32 num_bins,
     LK_ERR << where << ": bad convolution geometry: frames " << num_frames
            << ", bins " << num_bins << ", patch-bins " << patch_bins
            << ", patch-step " << patch_step << ", filters " << num_filters;
+  // In int64, and each product checked against the shared read limit, so
+  // that a geometry whose products overflow int32 is refused rather than
+  // wrapped (input dim, patch dim, output dim and weights all fit int32).
+  const int64 positions = (num_bins - patch_bins) / patch_step + 1;
+  const int64 in = static_cast<int64>(num_frames) * num_bins;
+  if (this->input_dim_ != in)
+    LK_ERR << where << ": convolution input dim " << this->input_dim_
+           << " is not frames x bins = " << num_frames << " x " << num_bins
+           << " = " << in;
+  const std::string what = std::string(where) + " convolution";
+  CheckReadSize(what + " patch (frames x patch-bins)", num_frames, patch_bins);
+  CheckReadSize(what + " output (positions x filters)", positions,
+                num_filters);
+  CheckReadSize(what + " weights (filters x frames x patch-bins)",
+                num_filters, num_frames, patch_bins);
+  const int64 out = positions * num_filters;
+  if (out > std::numeric_limits<int32>::max())
+    LK_ERR << what << ": output dim positions x filters = " << positions
+           << " x " << num_filters << " does not fit int32";
+  if (this->output_dim_ > 0 && this->output_dim_ != out)
+    LK_ERR << where << ": convolution output dim " << this->output_dim_
+           << " is not positions x filters = " << positions << " x "
+           << num_filters;
   num_frames_ = num_frames;
   num_bins_ = num_bins;
   patch_bins_ = patch_bins;
   patch_step_ = patch_step;
   num_filters_ = num_filters;
-  num_positions_ = (num_bins - patch_bins) / patch_step + 1;
-  if (this->input_dim_ != num_frames * num_bins)
-    LK_ERR << where << ": convolution input dim " << this->input_dim_
-           << " is not frames x bins = " << num_frames * num_bins;
-  int32 out = num_positions_ * num_filters;
-  if (this->output_dim_ > 0 && this->output_dim_ != out)
-    LK_ERR << where << ": convolution output dim " << this->output_dim_
-           << " is not positions x filters = " << num_positions_ << " x "
-           << num_filters;
-  this->output_dim_ = out;
+  num_positions_ = static_cast<int32>(positions);
+  this->output_dim_ = static_cast<int32>(out);
 }
 
 template <typename Real>
@@ -582,8 +605,12 @@ std::string TimeFreqConvolution<Real>::Info() const {
 template <typename Real>
 void SpliceComponent<Real>::SetOffsets(const std::vector<int32> &offsets) {
   if (offsets.empty()) LK_ERR << "<Splice> needs at least one offset";
+  const int64 out = static_cast<int64>(this->input_dim_) * offsets.size();
+  if (out > std::numeric_limits<int32>::max())
+    LK_ERR << "<Splice>: output dim input dim x offsets = " << this->input_dim_
+           << " x " << offsets.size() << " does not fit int32";
   offsets_ = offsets;
-  this->output_dim_ = this->input_dim_ * static_cast<int32>(offsets.size());
+  this->output_dim_ = static_cast<int32>(out);
 }
 
 template <typename Real>
@@ -673,8 +700,14 @@ std::string SpliceComponent<Real>::Info() const {
 template <typename Real>
 GlobalNormalize<Real>::GlobalNormalize(int32 input_dim, int32 output_dim)
     : Component<Real>(input_dim, output_dim) {
-  mean_.setZero(input_dim);
-  inv_stddev_.setOnes(input_dim);
+  // Allocated by InitFromProto(), SetFromStats() or ReadData() (which reads
+  // them), so that a model file's header alone allocates nothing.
+}
+
+template <typename Real>
+void GlobalNormalize<Real>::InitFromProto(ProtoLine *, GaussRandom *) {
+  mean_.setZero(this->input_dim_);
+  inv_stddev_.setOnes(this->input_dim_);
 }
 
 template <typename Real>
@@ -718,6 +751,9 @@ void GlobalNormalize<Real>::ReadData(std::istream &is, bool binary) {
       this->output_dim_ != this->input_dim_)
     LK_ERR << "<GlobalNormalize>: dims " << mean_.size() << ", "
            << inv_stddev_.size() << " do not match " << this->input_dim_;
+  if (!mean_.allFinite() || !inv_stddev_.allFinite())
+    LK_ERR << "<GlobalNormalize>: <Mean> or <InvStddev> contains NaN or "
+           << "infinity";
 }
 
 template <typename Real>

@@ -306,6 +306,8 @@ class GlobalNormalize : public Component<Real> {
                     double var_floor = 1e-10);
   const Vec &mean() const { return mean_; }
   const Vec &inv_stddev() const { return inv_stddev_; }
+  /// Mean 0, inverse standard deviation 1 (the prototype's identity).
+  void InitFromProto(ProtoLine *line, GaussRandom *rng) override;
 
  protected:
   void ReadData(std::istream &is, bool binary) override;

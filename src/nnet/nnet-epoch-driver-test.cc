@@ -17,6 +17,7 @@
 #include <sstream>
 #include <vector>
 
+#include "base/log.h"
 #include "nnet/nnet-proto.h"
 
 namespace lipkit {
@@ -40,6 +41,12 @@ class ScriptedObjective : public EpochObjective {
     nnet->SetParams(p);
     train_iters.push_back(iter);
     learn_rates.push_back(learn_rate);
+    if (iter - 1 < static_cast<int32>(train_losses.size()))
+      train_loss = train_losses[iter - 1];
+    if (iter == nan_param_iter) {
+      p(0) = std::numeric_limits<float>::quiet_NaN();
+      nnet->SetParams(p);
+    }
     EpochStats s;
     s.loss = s.objective = train_loss;
     s.frames = 100;
@@ -56,6 +63,8 @@ class ScriptedObjective : public EpochObjective {
   std::vector<int32> train_iters;
   std::vector<double> learn_rates;
   double train_loss = 1.0;
+  std::vector<double> train_losses;  ///< per epoch, if given
+  int32 nan_param_iter = -1;         ///< this epoch leaves a NaN parameter
 
  private:
   std::vector<double> losses_;
@@ -217,6 +226,45 @@ TEST(EpochDriver, DivergedEpochWithoutHeldOutStopsTheRun) {
   Nnet<BaseFloat> nnet = MakeNnet();
   EXPECT_THROW(RunEpochs(NewbobOpts(""), &obj, &nnet), std::exception);
   EXPECT_EQ(EpochsIn(nnet), 0.0f);
+}
+
+// Without a held-out set an exploding (finite) training loss, or a model
+// with a NaN parameter, stops the run too (nnet-regress --learn-rate=1000
+// used to write a model whose training MAE had grown 5000 times).
+TEST(EpochDriver, ExplodingLossOrNanParametersWithoutHeldOutStopTheRun) {
+  ScriptedObjective slow({}, false);
+  slow.train_losses = {0.2, 0.3, 150.0};  // at most 1000x: a bad run, kept
+  Nnet<BaseFloat> a = MakeNnet();
+  EpochDriverOptions opts = NewbobOpts("");
+  opts.newbob.max_iters = 3;
+  RunEpochs(opts, &slow, &a);
+  EXPECT_EQ(EpochsIn(a), 3.0f);
+  ScriptedObjective exploding({}, false);
+  exploding.train_losses = {0.2, 1042.0, 7.8e29};
+  Nnet<BaseFloat> b = MakeNnet();
+  try {
+    RunEpochs(opts, &exploding, &b);
+    ADD_FAILURE() << "no error";
+  } catch (const Error &e) {
+    EXPECT_NE(std::string(e.what()).find("Epoch 2 diverged: the training loss "
+                                         "is 1042, more than 1000 times the "
+                                         "first epoch's (0.2)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(EpochsIn(b), 1.0f);
+  ScriptedObjective nan_params({}, false);
+  nan_params.nan_param_iter = 2;
+  Nnet<BaseFloat> c = MakeNnet();
+  try {
+    RunEpochs(opts, &nan_params, &c);
+    ADD_FAILURE() << "no error";
+  } catch (const Error &e) {
+    EXPECT_NE(std::string(e.what()).find("Epoch 2 diverged: the trained "
+                                         "parameters contain NaN"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(EpochStats, ReportRoundTripsAndCombinesByFrames) {

@@ -128,13 +128,29 @@ bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
 }
 
 void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,
-                         double learn_rate) {
+                         double learn_rate, double first_loss,
+                         const Nnet<BaseFloat> *trained) {
   // Without a held-out set nothing can reject a diverged epoch, so it stops
-  // the run before a model with NaNs is written.
+  // the run before a model with NaNs (or one that has blown up) is written.
   if (!std::isfinite(training_loss))
     LK_ERR << "Epoch " << iter << " diverged: the training " << what
            << " is " << training_loss << " at learning rate " << learn_rate
            << "; nothing is written (try a lower --learn-rate)";
+  if (first_loss > 0 && training_loss > kExplodingLossFactor * first_loss)
+    LK_ERR << "Epoch " << iter << " diverged: the training " << what
+           << " is " << training_loss << ", more than "
+           << kExplodingLossFactor << " times the first epoch's ("
+           << first_loss << ") at learning rate " << learn_rate
+           << "; nothing is written (try a lower --learn-rate)";
+  if (trained != nullptr) {
+    Vector<BaseFloat> params;
+    trained->GetParams(&params);
+    if (!params.allFinite())
+      LK_ERR << "Epoch " << iter << " diverged: the trained parameters "
+             << "contain NaN or infinity (training " << what << " "
+             << training_loss << ") at learning rate " << learn_rate
+             << "; nothing is written (try a lower --learn-rate)";
+  }
 }
 
 // ------------------------------------------------------------- EpochStats
@@ -330,7 +346,13 @@ void EpochDriver::FinishEpoch(const EpochStats &train, Nnet<BaseFloat> *trained,
     // Kept whatever the held-out set says (constant schedule), or with
     // nothing to judge it by.
     if (have_cv) st_.loss = cv.loss;
-    else CheckNoHeldoutEpoch(iter, objective_->Name(), train.loss, lr_used);
+    else {
+      // The first epoch this process trains is the reference of the
+      // exploding-loss check (after a resume, the first one after it).
+      if (first_train_loss_ < 0) first_train_loss_ = train.loss;
+      CheckNoHeldoutEpoch(iter, objective_->Name(), train.loss, lr_used,
+                          first_train_loss_, trained);
+    }
     *nnet = std::move(*trained);
     st_.iter = iter;
     st_.best_model = "nnet.iter" + std::to_string(iter);

@@ -65,11 +65,19 @@ bool NewbobJudgeEpoch(const NewbobOptions &newbob, int32 iter, const char *what,
                       double loss_new, const std::string &details,
                       NewbobState *st);
 
+/// A training loss more than this many times the first epoch's is taken as
+/// divergence (without a held-out set; see CheckNoHeldoutEpoch()).
+constexpr double kExplodingLossFactor = 1000.0;
+
 /// For a run without a held-out set: throws if an epoch's training loss
-/// (`what`: "loss", "MAE") is not finite, as nothing else would stop the
-/// diverged model from being kept and written.
+/// (`what`: "loss", "MAE") is not finite, or is more than
+/// kExplodingLossFactor times `first_loss` (the first epoch's; <= 0: no
+/// reference), or if the trained model (if not null) has a NaN or infinite
+/// parameter, as nothing else would stop the diverged model from being kept
+/// and written.
 void CheckNoHeldoutEpoch(int32 iter, const char *what, double training_loss,
-                         double learn_rate);
+                         double learn_rate, double first_loss = -1.0,
+                         const Nnet<BaseFloat> *trained = nullptr);
 
 /// What one pass reports: the figures of a curve.tsv line, and the loss the
 /// schedule minimises.
@@ -188,6 +196,7 @@ class EpochDriver {
   EpochObjective *objective_;
   NewbobState st_;
   std::string state_file_, curve_;
+  double first_train_loss_ = -1.0;  // < 0: no epoch trained yet
 };
 
 /// Begin(), RunEpoch() until Done(), End(): *nnet holds the initial model

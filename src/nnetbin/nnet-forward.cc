@@ -107,6 +107,13 @@ int main(int argc, char *argv[]) {
       } else if (!apply_log && log_output) {
         out = out.array().exp().matrix();
       }
+      // Finite features in, so a NaN or infinity out comes from the model
+      // (an overflow in it, or parameters no reader could check): never
+      // written as if it were a result.
+      if (!out.allFinite())
+        LK_ERR << "Utterance " << key << ": the network's output contains "
+               << "NaN or infinity (model " << po.GetArg(1)
+               << "); expected finite values";
       writer.Write(key, out);
       frames += feats.rows();
       num_done++;

@@ -3,6 +3,7 @@
 // Licensed under the Apache License, Version 2.0 (see COPYING).
 #include "util/io-funcs.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <type_traits>
 
 #include "base/log.h"
+#include "base/read-limits.h"
 #include "util/text-utils.h"
 
 namespace lipkit {
@@ -252,12 +254,19 @@ void ReadIntegerVector(std::istream &is, bool binary, std::vector<T> *v) {
     is.read(reinterpret_cast<char *>(&n), sizeof(n));
     if (is.fail()) LK_ERR << "Reading integer vector: unexpected end of file";
     if (n < 0) LK_ERR << "Reading integer vector: impossible length " << n;
-    v->resize(n);
-    if (n > 0) {
-      is.read(reinterpret_cast<char *>(v->data()), sizeof(T) * n);
+    CheckReadSize("integer vector", n);
+    // Read in chunks, so that a corrupt length cannot make us allocate and
+    // zero gigabytes before the end of the file shows it is wrong.
+    const int32 kChunk = 1 << 20;
+    v->clear();
+    for (int32 done = 0; done < n;) {
+      int32 m = std::min(kChunk, n - done);
+      v->resize(static_cast<size_t>(done) + m);
+      is.read(reinterpret_cast<char *>(v->data() + done), sizeof(T) * m);
       if (is.fail())
         LK_ERR << "Reading integer vector of length " << n
                << ": truncated (unexpected end of file)";
+      done += m;
     }
   } else {
     std::string word = ReadWord(is);
