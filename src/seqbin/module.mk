@@ -3,6 +3,6 @@
 BIN_LIBS_seqbin := seq nnet hmm tree matrix util base
 
 # The alias is a link to the same program, which names itself after argv[0].
-bin/nnet-train-sbmr: bin/nnet-train-smbr
+$(BIN_DIR)/nnet-train-sbmr: $(BIN_DIR)/nnet-train-smbr
 	ln -sf nnet-train-smbr $@
-all: bin/nnet-train-sbmr
+all: $(BIN_DIR)/nnet-train-sbmr
