@@ -14,7 +14,10 @@
 # in the training alignments, for nnet-forward --prior), curve.tsv, curve.png,
 # final.mdl and tree (copied from <ali-dir>), ali.gz (the alignments at the
 # training frame rate), the features under <exp-dir>/data, logs under
-# <exp-dir>/log/.
+# <exp-dir>/log/.  Prints a line per epoch of curve.tsv (learning rate,
+# training and held-out loss and frame accuracy, status, speed; with --nj 1
+# once nnet-train-frame is done, with --nj N after each epoch) and the best
+# held-out accuracy (steps/lib/curve_lines.sh).
 set -euo pipefail
 
 # Begin configuration section.
@@ -60,6 +63,7 @@ train_opts=        # other nnet-train-frame options
 
 echo "$0 $*"
 . utils/parse_options.sh
+. steps/lib/curve_lines.sh
 
 if [ $# -ne 4 ]; then
   echo "Usage: steps/train_nnet.sh [options] <data-dir> <lang-dir> <ali-dir> <exp-dir>"
@@ -213,11 +217,14 @@ state() { awk -v k="$1" '$1 == k { print $2 }' "$tdir/state"; }
 
 # Stage 3: training.
 if [ "$stage" -le 3 ]; then
+  # The epochs of this run (a rerun that resumes prints only the new ones).
+  rows=$(curve_rows "$tdir/curve.tsv")
   if [ "$nj" -eq 1 ]; then
     echo "$0: stage 3: nnet-train-frame, newbob schedule, up to $max_iters epochs (log: $dir/log/train.log; checkpoints: $tdir; rerunning resumes)"
     # shellcheck disable=SC2086
     $cmd "$dir/log/train.log" \
       nnet-train-frame $common_opts "${sched_opts[@]}" "$dir/nnet.init" "$tr_feats" "$targets" "$dir/final.nnet"
+    curve_epoch_lines "$0" "$tdir/curve.tsv" "$rows" loss
   else
     echo "$0: stage 3: data-parallel training, $nj jobs per epoch averaged with nnet-average, up to $max_iters epochs (logs: $dir/log/train.<epoch>.JOB.log, average.<epoch>.log, schedule.<epoch>.log; rerunning resumes)"
     sdata="$dir/data/tr/split${nj}utt"
@@ -233,6 +240,8 @@ if [ "$stage" -le 3 ]; then
           "$dir/nnet.init" "$tr_feats" "$targets" "$dir/final.nnet"
     }
     step 0
+    curve_epoch_lines "$0" "$tdir/curve.tsv" "$rows" loss
+    rows=$(curve_rows "$tdir/curve.tsv")
     while [ "$(state finished)" = 0 ]; do
       it=$(($(state iter) + 1))
       rm -f "$tdir"/nnet.iter"$it".* "$tdir"/report."$it".*
@@ -249,8 +258,8 @@ if [ "$stage" -le 3 ]; then
       rm -f "${models[@]}"
       step "$it" --epoch-model="$tdir/nnet.iter$it.avg" --epoch-reports="$(IFS=,; echo "${reports[*]}")"
       rm -f "$tdir/nnet.iter$it.avg" "${reports[@]}"
-      tail -1 "$tdir/curve.tsv" | awk -F'\t' -v p="$0" -v lr="$(state learn-rate)" \
-        '{ printf "%s: epoch %s: held-out loss %s, frame accuracy %s%%, %s; next learning rate %g\n", p, $1, $5, $6, $7, lr }'
+      curve_epoch_lines "$0" "$tdir/curve.tsv" "$rows" loss
+      rows=$(curve_rows "$tdir/curve.tsv")
     done
     echo "$0: best held-out loss $(state loss) ($tdir/$(state best-model))"
   fi
@@ -262,4 +271,5 @@ if [ "$stage" -le 4 ]; then
   utils/plot_curve.sh --title "$(basename "$dir"): $frame_rate fps, cross-entropy training" \
     "$curve" "$dir/curve.png" 2> "$dir/log/plot.log" || echo "$0: no $dir/curve.png, see $dir/log/plot.log" >&2
 fi
+if [ -f "$curve" ]; then curve_summary "$0" "$curve" "$dir/curve.png" loss; fi
 echo "$0: done: $dir/final.nnet, curve in $curve"

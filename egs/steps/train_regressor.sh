@@ -6,7 +6,8 @@
 # Writes <dir>/final.nnet, target_names.txt (its output columns),
 # fbank.conf (the features it expects), train/ (checkpoints, curve.tsv;
 # rerunning resumes), curve.png (utils/plot_curve.sh, if gnuplot is there)
-# and log/regress.log.
+# and log/regress.log.  Prints (stderr) a line per epoch of curve.tsv (MAE)
+# and the lowest held-out MAE (steps/lib/curve_lines.sh).
 set -euo pipefail
 
 # Begin configuration section.
@@ -22,6 +23,7 @@ echo "$0 $*" >&2
 # The tree's root from this script's real location (steps/ is often a link).
 root="$(cd "$(dirname "$0")" && cd "$(pwd -P)/../.." && pwd)"
 . "$root/utils/parse_options.sh"
+. "$root/egs/steps/lib/curve_lines.sh"
 
 if [ $# -ne 6 ]; then
   echo "Usage: steps/train_regressor.sh [options] <am-dir> <train-data> <train-labels> <cv-data> <cv-labels> <dir>" >&2
@@ -43,6 +45,8 @@ for f in "$am/final.nnet" "$train/feats.scp" "$train_lab/bsc_fit.scp" "$cv/feats
   [ -s "$f" ] || { echo "$0: $f is missing or empty" >&2; exit 1; }
 done
 mkdir -p "$dir/log"
+# The epochs of this run (a rerun that resumes prints only the new ones).
+rows=$(curve_rows "$dir/train/curve.tsv")
 echo "$0: training $dir from $($random_init && echo "a random start" || echo "$am") (log: $dir/log/regress.log)" >&2
 # shellcheck disable=SC2086
 nnet-regress $regress_opts --random-init="$random_init" --target-names="$target_names" \
@@ -50,8 +54,10 @@ nnet-regress $regress_opts --random-init="$random_init" --target-names="$target_
   --cv-feats="scp:$cv/feats.scp" --cv-targets="scp:$cv_lab/bsc_fit.scp" --checkpoint-dir="$dir/train" \
   "$am/final.nnet" "scp:$train/feats.scp" "scp:$train_lab/bsc_fit.scp" "$dir/final.nnet" \
   2> "$dir/log/regress.log" || { echo "$0: nnet-regress failed (see $dir/log/regress.log)" >&2; exit 1; }
+curve_epoch_lines "$0" "$dir/train/curve.tsv" "$rows" MAE >&2
 cp "$target_columns" "$dir/target_names.txt"
 cp "$fbank_config" "$dir/fbank.conf"
 "$root/utils/plot_curve.sh" --title "$(basename "$dir"): MAE regression" "$dir/train/curve.tsv" "$dir/curve.png" \
   2> "$dir/log/plot.log" || echo "$0: no $dir/curve.png, see $dir/log/plot.log" >&2
 tail -n 1 "$dir/log/regress.log" >&2
+curve_summary "$0" "$dir/train/curve.tsv" "$dir/curve.png" MAE >&2

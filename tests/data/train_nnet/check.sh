@@ -31,3 +31,11 @@ awk -F'\t' -v want="$epochs" -v pdfs="$pdfs" '!/^#/ {
           print "held-out accuracy " best "% not above the initial " acc0 "% and chance " 100 / pdfs "%"; exit 1 } }' \
   "$d/curve.tsv"
 head -c 8 "$d/curve.png" | od -An -c | grep -q 'P   N   G'
+# stdout: one line per row of the curve, in its order (epoch 0 the initial
+# model), in the format of steps/lib/curve_lines.sh, then the best held-out
+# accuracy and the plot.
+awk -F'\t' '!/^#/ { print "steps/train_nnet.sh: epoch " $1 ":" }' "$d/curve.tsv" > "$OUT/want_epochs"
+grep -o '^steps/train_nnet.sh: epoch [0-9]*:' "$OUT/stdout" | diff - "$OUT/want_epochs"
+grep -Eq '^steps/train_nnet.sh: epoch 0: initial model, held-out loss [0-9.]+ \([0-9.]+%\)$' "$OUT/stdout"
+grep -Eq '^steps/train_nnet.sh: epoch 1: lr [0-9.e-]+, train loss [0-9.]+ \([0-9.]+% frames right\), held-out loss [0-9.]+ \([0-9.]+%\), (accepted|rejected), [0-9.]+ frames/s$' "$OUT/stdout"
+grep -Eq '^steps/train_nnet.sh: best held-out accuracy [0-9.]+% \(epoch [0-9]+\) of the epochs not rejected; curve plot: exp/dnn/curve.png$' "$OUT/stdout"
