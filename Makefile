@@ -31,7 +31,7 @@ test: all $(ALL_TESTS)
 # The sanitizer tree: the same sources, compiled at -O1 -g with ASan, LSan and
 # UBSan (any finding aborts: -fno-sanitize-recover=all); the CPU flags of OPT
 # are kept so that the arithmetic is the same as in bin/.
-SAN_OPT := -O1 -g -fno-omit-frame-pointer -march=native -mno-avx512f -ffp-contract=off
+SAN_OPT := -O1 -g -fno-omit-frame-pointer -march=native -mno-avx512f -ffp-contract=off -fPIC -fno-semantic-interposition
 SAN_CXXFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all
 
 test-sanitize:
