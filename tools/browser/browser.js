@@ -48,4 +48,13 @@ function watchPage(page) {
   return problems;
 }
 
-module.exports = { launch, watchPage, executablePath };
+// The end of a check that threw: the problems seen so far, then the error,
+// both printed; returns the exit status (1).
+function failed(name, problems, e) {
+  console.log('problems ' + problems.length);
+  for (const p of problems) console.log('  ' + p);
+  console.error(name + ': ' + (e && e.message ? e.message : e));
+  return 1;
+}
+
+module.exports = { launch, watchPage, executablePath, failed };

@@ -20,7 +20,7 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { launch, watchPage } = require('./browser');
+const { launch, watchPage, failed } = require('./browser');
 
 const argv = process.argv.slice(2);
 let inputs = null;
@@ -141,10 +141,7 @@ async function pixelDiff(page, a, b) {
       ', scrub bar - audio ' + (Math.abs(played.scrub - played.audio) < 1e-3 ? '< 1 ms' : (played.scrub - played.audio).toFixed(3)));
     if (problems.length > 0) rc = 1;
   } catch (e) {
-    console.log('problems ' + problems.length);
-    for (const p of problems) console.log('  ' + p);
-    console.error('viewer-check.js: ' + (e && e.message ? e.message : e));
-    rc = 1;
+    rc = failed('viewer-check.js', problems, e);
   } finally {
     await browser.close();
   }

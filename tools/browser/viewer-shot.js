@@ -10,7 +10,7 @@
 // page cannot be driven.
 'use strict';
 const fs = require('fs');
-const { launch, watchPage } = require('./browser');
+const { launch, watchPage, failed } = require('./browser');
 
 const argv = process.argv.slice(2);
 if (argv.length !== 3) {
@@ -37,10 +37,7 @@ const [url, ts, outPng] = argv;
     console.log('status: ' + (await page.textContent('#status')));
     if (problems.length > 0) rc = 1;
   } catch (e) {
-    console.log('problems ' + problems.length);
-    for (const p of problems) console.log('  ' + p);
-    console.error('viewer-shot.js: ' + (e && e.message ? e.message : e));
-    rc = 1;
+    rc = failed('viewer-shot.js', problems, e);
   } finally {
     await browser.close();
   }
