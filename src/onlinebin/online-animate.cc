@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "base/log.h"
 #include "base/timer.h"
 #include "bsc/bsc-formats.h"
@@ -33,7 +35,8 @@ class RawPcmReader {
   explicit RawPcmReader(int fd) : fd_(fd) {}
   // Up to max samples; 0 at the end of the stream.
   int64 Read(float *buf, int64 max) {
-    std::vector<unsigned char> bytes(static_cast<size_t>(max) * 2);
+    std::vector<unsigned char> &bytes = bytes_;
+    bytes.resize(static_cast<size_t>(max) * 2);
     size_t have = 0;
     if (odd_) { bytes[0] = odd_byte_; have = 1; odd_ = false; }
     while (true) {
@@ -55,6 +58,7 @@ class RawPcmReader {
 
  private:
   int fd_;
+  std::vector<unsigned char> bytes_;
   bool odd_ = false;
   unsigned char odd_byte_ = 0;
 };
@@ -65,21 +69,6 @@ double Percentile(std::vector<double> v, double p) {
   size_t k = static_cast<size_t>(std::ceil(p * v.size())) ;
   k = std::min(std::max<size_t>(k, 1), v.size()) - 1;
   return v[k];
-}
-
-std::string JsonString(const std::string &s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') { o += '\\'; o += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof(b), "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
 }
 
 }  // namespace
@@ -213,9 +202,10 @@ int main(int argc, char *argv[]) {
       os->flush();
     }
     std::vector<std::string> json_names;
-    for (int32 j = 0; j < names.Dim(); ++j) json_names.push_back(JsonString(names.Name(j)));
+    for (int32 j = 0; j < names.Dim(); ++j)
+      json_names.push_back(nlohmann::json(names.Name(j)).dump());
 
-    MatrixF all;
+    std::vector<float> all;  // --output-format=ark: every frame, row after row
     int64 num_written = 0, num_samples = 0;
     VectorF frame;
     auto write_ready = [&]() {
@@ -234,8 +224,7 @@ int main(int argc, char *argv[]) {
                 << FloatToShortestString(frame(j));
           *os << "}}\n";
         } else {
-          all.conservativeResize(t + 1, names.Dim());
-          all.row(t) = frame.transpose();
+          all.insert(all.end(), frame.data(), frame.data() + frame.size());
         }
       }
       lipsync.DiscardFramesBefore(n);
@@ -278,7 +267,7 @@ int main(int argc, char *argv[]) {
     write_ready();
     compute += t.Elapsed();
     if (ark) {
-      ark->Write(utt, all);
+      ark->Write(utt, Eigen::Map<const MatrixF>(all.data(), num_written, names.Dim()));
       if (!ark->Close()) LK_ERR << "Cannot write the archive " << output;
     }
     if (file.is_open()) {

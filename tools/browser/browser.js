@@ -48,6 +48,20 @@ function watchPage(page) {
   return problems;
 }
 
+// A new 800x900 page of browser, watched from the start (watchPage), so
+// that a failure while loading is in problems too: { page, problems }.
+async function newViewerPage(browser) {
+  const page = await browser.newPage({ viewport: { width: 800, height: 900 } });
+  return { page, problems: watchPage(page) };
+}
+
+// Opens the viewer at url in page and waits until it is ready.
+async function loadViewer(page, url) {
+  await page.goto(url);
+  await page.waitForFunction(() => window.lipkitViewer !== undefined, null, { timeout: 10000 });
+  await page.evaluate(() => window.lipkitViewer.ready);
+}
+
 // The end of a check that threw: the problems seen so far, then the error,
 // both printed; returns the exit status (1).
 function failed(name, problems, e) {
@@ -57,4 +71,4 @@ function failed(name, problems, e) {
   return 1;
 }
 
-module.exports = { launch, watchPage, executablePath, failed };
+module.exports = { launch, watchPage, newViewerPage, loadViewer, executablePath, failed };

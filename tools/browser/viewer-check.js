@@ -20,7 +20,7 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
-const { launch, watchPage, failed } = require('./browser');
+const { launch, newViewerPage, loadViewer, failed } = require('./browser');
 
 const argv = process.argv.slice(2);
 let inputs = null;
@@ -64,11 +64,10 @@ async function pixelDiff(page, a, b) {
   let rc = 0;
   let problems = [];
   try {
-    const page = await browser.newPage({ viewport: { width: 800, height: 900 } });
-    problems = watchPage(page);
-    await page.goto(url);
-    await page.waitForFunction(() => window.lipkitViewer !== undefined, null, { timeout: 10000 });
-    await page.evaluate(() => window.lipkitViewer.ready);
+    const opened = await newViewerPage(browser);
+    const page = opened.page;
+    problems = opened.problems;
+    await loadViewer(page, url);
     if (inputs) {
       await page.setInputFiles('#glb-file', inputs[0]);
       await page.waitForFunction(() => window.lipkitViewer.state.clip !== null, null, { timeout: 10000 });

@@ -10,7 +10,7 @@
 // page cannot be driven.
 'use strict';
 const fs = require('fs');
-const { launch, watchPage, failed } = require('./browser');
+const { launch, newViewerPage, loadViewer, failed } = require('./browser');
 
 const argv = process.argv.slice(2);
 if (argv.length !== 3) {
@@ -25,11 +25,10 @@ const [url, ts, outPng] = argv;
   let rc = 0;
   let problems = [];
   try {
-    const page = await browser.newPage({ viewport: { width: 800, height: 900 } });
-    problems = watchPage(page);
-    await page.goto(url);
-    await page.waitForFunction(() => window.lipkitViewer !== undefined, null, { timeout: 10000 });
-    await page.evaluate(() => window.lipkitViewer.ready);
+    const opened = await newViewerPage(browser);
+    const page = opened.page;
+    problems = opened.problems;
+    await loadViewer(page, url);
     await page.evaluate((x) => window.lipkitViewer.seek(x), Number(ts));
     fs.writeFileSync(outPng, await page.locator('#face').screenshot());
     console.log('problems ' + problems.length);
